@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(tagforge VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TAGFORGE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TAGFORGE_BUILD_BENCH "Build the Google Benchmark program" ON)
+option(TAGFORGE_WERROR "Treat warnings as errors" OFF)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings live in one INTERFACE target that every tagforge target links privately.
+add_library(tagforge_warnings INTERFACE)
+add_library(tagforge::warnings ALIAS tagforge_warnings)
+target_compile_options(tagforge_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${TAGFORGE_WERROR}>:-Werror>)
+
+configure_file(core/version.h.in ${CMAKE_BINARY_DIR}/generated/tagforge/version.h @ONLY)
+
+add_subdirectory(core)
+add_subdirectory(geometry)
+add_subdirectory(cli)
+
+if(TAGFORGE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(TAGFORGE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,9 @@
+add_library(tagforge_core
+  error.cpp
+  units.cpp
+  json_reader.cpp
+  atomic_file.cpp
+  log.cpp)
+add_library(tagforge::core ALIAS tagforge_core)
+target_include_directories(tagforge_core PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(tagforge_core PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen PRIVATE tagforge::warnings)

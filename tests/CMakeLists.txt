@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+add_executable(tagforge_tests_geometry
+  geometry/units_test.cpp
+  geometry/mesh_test.cpp
+  geometry/generators_test.cpp
+  geometry/cr_array_tag_test.cpp
+  geometry/vaa_tag_test.cpp
+  geometry/solid_test.cpp
+  geometry/mesh_io_test.cpp)
+target_link_libraries(tagforge_tests_geometry PRIVATE tagforge::geometry tagforge::solid
+  GTest::gtest_main tagforge::warnings)
+target_include_directories(tagforge_tests_geometry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(tagforge_tests_geometry PRIVATE
+  TAGFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(tagforge_tests_geometry DISCOVERY_TIMEOUT 60)
+
+add_executable(tagforge_tests_cli cli/cli_test.cpp)
+target_link_libraries(tagforge_tests_cli PRIVATE tagforge::core GTest::gtest_main tagforge::warnings)
+target_include_directories(tagforge_tests_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(tagforge_tests_cli PRIVATE
+  TAGFORGE_CLI="$<TARGET_FILE:tagforge>"
+  TAGFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tagforge_tests_cli tagforge)
+gtest_discover_tests(tagforge_tests_cli DISCOVERY_TIMEOUT 60)
