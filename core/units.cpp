@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <vector>
@@ -104,6 +105,18 @@ std::string acceptedUnits(Quantity q) {
     out += u.name;
   }
   return out.empty() ? std::string("none (a plain number)") : out;
+}
+
+std::string formatQuantity(double si, Quantity q) {
+  char buf[64];
+  switch (q) {
+    case Quantity::Length: std::snprintf(buf, sizeof buf, "%.6g mm", si * 1e3); break;
+    case Quantity::Frequency: std::snprintf(buf, sizeof buf, "%.6g GHz", si * 1e-9); break;
+    case Quantity::Time: std::snprintf(buf, sizeof buf, "%.6g us", si * 1e6); break;
+    case Quantity::Angle: std::snprintf(buf, sizeof buf, "%.6g deg", radToDeg(si)); break;
+    default: std::snprintf(buf, sizeof buf, "%.6g %s", si, siUnit(q)); break;
+  }
+  return buf;
 }
 
 double bareToSi(double value, Quantity q) {

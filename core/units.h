@@ -18,6 +18,8 @@ std::string acceptedUnits(Quantity q);
 // Parses "23 mm" / "23mm" / "0.023". Throws std::invalid_argument with a message that says
 // what is wrong and what is allowed (no file/pointer: the caller adds them).
 double parseQuantity(std::string_view text, Quantity q);
+// Human-readable value for messages: lengths in mm, frequencies in GHz, angles in deg.
+std::string formatQuantity(double si, Quantity q);
 // A bare JSON number for quantity q, in SI (degrees -> radians for angles).
 double bareToSi(double value, Quantity q);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <queue>
 #include <unordered_map>
 
 #include "core/error.h"
@@ -138,7 +139,8 @@ void Mesh::weld(double tol) {
   };
   struct Hash {
     size_t operator()(const Key& k) const {
-      return static_cast<size_t>(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+      return static_cast<size_t>(static_cast<uint64_t>(k.x) * 73856093ULL ^ static_cast<uint64_t>(k.y) * 19349663ULL ^
+                                 static_cast<uint64_t>(k.z) * 83492791ULL);
     }
   };
   std::unordered_map<Key, std::vector<uint32_t>, Hash> grid;
@@ -185,22 +187,57 @@ void Mesh::weld(double tol) {
 
 Mesh Mesh::subdivided(double maxEdge) const {
   TF_CHECK_GT(maxEdge, 0.0);
-  Mesh out;
-  out.partNames = partNames;
-  // Per triangle: split into n^2 congruent sub-triangles with n = ceil(longest / maxEdge).
-  for (size_t t = 0; t < triangles.size(); ++t) {
-    const Vec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
-    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-    const int n = std::max(1, static_cast<int>(std::ceil(longest / maxEdge - 1e-12)));
-    const Vec3 u = (b - a) / n, v = (c - a) / n;
-    auto p = [&](int i, int j) { return Vec3(a + i * u + j * v); };
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j + i < n; ++j) {
-        out.addTriangle(p(i, j), p(i + 1, j), p(i, j + 1), triPart[t]);
-        if (i + j + 1 < n) out.addTriangle(p(i + 1, j), p(i + 1, j + 1), p(i, j + 1), triPart[t]);
-      }
+  // Longest-edge-first bisection: every edge longer than maxEdge is split at its midpoint
+  // together with all triangles that share it, so the result stays conforming (a closed mesh
+  // stays closed, no T-junctions) and triangles keep their shape (Rivara-style refinement).
+  Mesh out = *this;
+  using Edge = std::pair<uint32_t, uint32_t>;
+  auto key = [](uint32_t a, uint32_t b) { return a < b ? Edge{a, b} : Edge{b, a}; };
+  std::map<Edge, std::vector<uint32_t>> edgeTris;
+  for (uint32_t t = 0; t < out.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) edgeTris[key(out.triangles[t][k], out.triangles[t][(k + 1) % 3])].push_back(t);
+  struct Item {
+    double len;
+    Edge e;
+    bool operator<(const Item& o) const { return len < o.len || (len == o.len && e > o.e); }
+  };
+  std::priority_queue<Item> queue;
+  auto push = [&](uint32_t a, uint32_t b) {
+    const double len = (out.vertices[a] - out.vertices[b]).norm();
+    if (len > maxEdge) queue.push({len, key(a, b)});
+  };
+  for (const auto& [e, tris] : edgeTris) push(e.first, e.second);
+  auto replaceTri = [&](const Edge& e, uint32_t from, uint32_t to) {
+    for (auto& t : edgeTris[e])
+      if (t == from) t = to;
+  };
+  while (!queue.empty()) {
+    const Item item = queue.top();
+    queue.pop();
+    auto it = edgeTris.find(item.e);
+    if (it == edgeTris.end()) continue;  // already split
+    const std::vector<uint32_t> tris = it->second;
+    edgeTris.erase(it);
+    const uint32_t m = out.addVertex(0.5 * (out.vertices[item.e.first] + out.vertices[item.e.second]));
+    for (uint32_t t : tris) {
+      Tri tri = out.triangles[t];
+      int k = 0;  // rotate so that the split edge is (tri[0], tri[1])
+      while (key(tri[k], tri[(k + 1) % 3]) != item.e) ++k;
+      const uint32_t a = tri[k], b = tri[(k + 1) % 3], c = tri[(k + 2) % 3];
+      const uint32_t u = static_cast<uint32_t>(out.triangles.size());
+      out.triangles[t] = {a, m, c};
+      out.triangles.push_back({m, b, c});
+      out.triPart.push_back(out.triPart[t]);
+      replaceTri(key(b, c), t, u);
+      edgeTris[key(a, m)].push_back(t);
+      edgeTris[key(m, c)].push_back(t);
+      edgeTris[key(m, c)].push_back(u);
+      edgeTris[key(m, b)].push_back(u);
+      push(m, c);
+    }
+    push(item.e.first, m);
+    push(m, item.e.second);
   }
-  out.weld(maxEdge * 1e-9);
   return out;
 }
 

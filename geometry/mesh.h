@@ -73,7 +73,7 @@ class Mesh {
   void merge(const Mesh& other);
   // Joins vertices closer than tol (metres) and drops triangles that become degenerate.
   void weld(double tol = 1e-9);
-  // Splits every triangle 4:1 until its longest edge is <= maxEdge (metres).
+  // Bisects edges (longest first, conforming) until every edge is <= maxEdge (metres).
   Mesh subdivided(double maxEdge) const;
   // Multiplies every coordinate (unit conversion on import/export).
   void scale(double factor);

@@ -2,45 +2,121 @@
 // Planar Van Atta array tag (Hawkeye): N x M inset-fed rectangular patches on a grounded
 // substrate, centrosymmetric element pairs joined by microstrip lines whose lengths differ by
 // whole guided wavelengths. Geometry and the pair/line table only; the scattering model is em/.
-// Parameter table and formulas: vaa_tag.cpp and docs/geometry.md.
+// Parameter table: vaa_tag.cpp; formulas, references and the routing scheme: docs/geometry-vaa.md.
+//
+// Tag frame: array centred on the origin (element (i, j) at x = (i - (n-1)/2) pitch_x,
+// y = (j - (m-1)/2) pitch_y), top copper at z = 0, ground plane at z = -substrate_thickness.
+// Every patch is resonant along y (length along y, width along x) and fed from its -y edge
+// through an inset notch, so all elements have the same orientation (y-polarised).
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "geometry/generators.h"
 
 namespace tagforge::geometry {
 
+// How the inset depth is chosen when patch.inset_depth is not given.
+enum class VaaInsetRule {
+  MatinSayeed,  // curve fit of Matin & Sayeed (WSEAS Trans. Commun. 9(1), 2010), Hawkeye's [38]
+  Cos2,         // R_in(y0) = R_in(0) cos^2(pi y0 / L), R_in(0) = 1 / (2 (G1 + G12)) (Balanis 14.2)
+};
+
 struct VaaTagParams {
   double frequency = 24.125e9;   // Hz, design (centre) frequency
   int n = 4;                     // elements along x
-  int m = 4;                     // elements along y
-  // Filled in by parseVaaTag (see vaa_tag.cpp for the full table).
+  int m = 4;                     // elements along y (must be even, see docs)
+  // Filled in by parseVaaTag / vaaCompleted (see vaa_tag.cpp for the full table).
+  // A zero (or negative, where marked) in a "computed" field means "use the closed-form default".
   double permittivity = 3.55;
   double substrate_thickness = 0.508e-3;
   double loss_tangent = 0.0027;
   double lambda_g = 0.0;         // m, guided wavelength of the lines (0: computed)
   double max_spread_lambda_g = 9.0;  // longest - shortest line, in guided wavelengths
-  double pitch_x = 0.0, pitch_y = 0.0;  // m, element spacing
-  double patch_width = 0.0, patch_length = 0.0;  // m (length along the resonant direction)
-  double inset_depth = 0.0, inset_gap = 0.0;     // m
-  double line_width = 0.0;       // m, microstrip line width
+  double pitch_x = 0.0, pitch_y = 0.0;  // m, element spacing (0: computed)
+  double patch_width = 0.0, patch_length = 0.0;  // m (length along the resonant direction y) (0: computed)
+  double inset_depth = -1.0, inset_gap = 0.0;    // m (inset_depth < 0: computed by inset_rule; inset_gap 0: computed)
+  double line_width = 0.0;       // m, microstrip line width (0: computed)
   double copper_thickness = 35e-6;  // m
-  double margin = 0.0;           // m, substrate beyond the outermost patches
+  double margin = -1.0;          // m, substrate beyond the outermost copper (patches and lines) (< 0: computed)
   double substrate_density = 1790.0;  // kg/m^3 (RO4003C)
   double copper_density = 8960.0;     // kg/m^3
+  // Added by the generator (defaults reproduce Hawkeye's tag):
+  double line_impedance = 50.0;  // ohm, characteristic impedance of the lines and the patch match
+  double line_spacing = 0.0;     // m, edge-to-edge copper spacing of a trace to other copper (0: computed)
+  VaaInsetRule inset_rule = VaaInsetRule::MatinSayeed;
+  std::string substrate_material = "RO4003C";
 };
 
 // One centrosymmetric pair and the line that joins it.
 struct VaaPair {
-  int i0 = 0, j0 = 0;   // element (column along x, row along y)
+  int i0 = 0, j0 = 0;   // element (column along x, row along y), always in the lower half (j0 < m/2)
   int i1 = 0, j1 = 0;   // its centrosymmetric partner (n-1-i0, m-1-j0)
   double line_length = 0.0;   // m, physical length of the joining microstrip
   int extra_lambda_g = 0;     // line_length = shortest + extra_lambda_g * lambda_g
+  // Added by the generator:
+  double routed_distance = 0.0;  // m, length of the unpadded route (before meanders / lane shift)
+  int side = +1;                 // perimeter the route goes round: +1 right (+x), -1 left (-x)
+};
+
+// A line's centreline in the top-copper plane z = 0, from the feed point of (i0, j0) to the feed
+// point of (i1, j1). Axis-parallel segments only; its length is the pair's line_length.
+struct VaaLine {
+  std::vector<Eigen::Vector2d> centreline;
+  int teeth = 0;          // meander teeth on the perimeter segment
+  double amplitude = 0.0; // m, tooth amplitude (0: no teeth)
+  double shift = 0.0;     // m, outward shift of the perimeter segment used instead of teeth
+};
+
+// Everything the generator computes: completed parameters, the pair table, the routes and the
+// substrate outline. lines[k] joins pairs[k]; mesh part "line/k".
+struct VaaLayout {
+  VaaTagParams params;  // completed: every "0: computed" field filled in
+  std::vector<VaaPair> pairs;
+  std::vector<VaaLine> lines;
+  Eigen::Vector2d board_lo{0, 0}, board_hi{0, 0};  // substrate and ground outline (xy)
+  double shortest = 0.0;   // m, L_min (routed distance of the shortest route)
+  Eigen::Vector2d elementCentre(int i, int j) const;
+  Eigen::Vector2d feedPoint(int i, int j) const;  // where the line meets the patch (notch bottom)
 };
 
 VaaTagParams parseVaaTag(ObjectReader& r);
 std::vector<VaaPair> vaaPairTable(const VaaTagParams& p);
 Mesh makeVaaTag(const VaaTagParams& p);
 std::vector<SolidPiece> vaaPieces(const VaaTagParams& p, const FabricationParams& fab);
+
+// Completes the closed-form defaults and routes the lines. Throws InputError (pointer relative
+// to the spec object, no file) when the parameters are inconsistent; parseVaaTag reports the
+// same errors with the file.
+VaaLayout vaaLayout(const VaaTagParams& p);
+// Fills every "0: computed" field (without validating).
+VaaTagParams vaaCompleted(const VaaTagParams& p);
+
+// ---- closed forms (SI; used for the defaults, exposed for tests and the em model)
+struct PatchDimensions {
+  double width = 0.0;    // m, W = c / (2 f) sqrt(2 / (er + 1))
+  double eps_eff = 0.0;  // effective permittivity of the W-wide patch
+  double delta_l = 0.0;  // m, Hammerstad fringe extension of each radiating edge
+  double length = 0.0;   // m, L = c / (2 f sqrt(eps_eff)) - 2 delta_l
+};
+// Transmission-line model (Balanis, Antenna Theory, 3rd ed., eqs. 14-1, 14-2, 14-6, 14-7).
+// width > 0: use that width instead of the design formula (L then follows from its eps_eff).
+PatchDimensions patchTransmissionLine(double frequency, double er, double h, double width = 0.0);
+// Microstrip effective permittivity, Hammerstad (Balanis 14-1 / Pozar 3.195 form, t = 0).
+double microstripEpsEff(double width, double er, double h);
+// Microstrip width for impedance z0, Hammerstad-Wheeler synthesis (Pozar, 4th ed., eq. 3.197).
+double microstripWidth(double z0, double er, double h);
+// Guided wavelength c / (f sqrt(eps_eff(width))).
+double guidedWavelength(double frequency, double width, double er, double h);
+// Radiating-slot conductance G1 and mutual conductance G12 (Balanis 14-12a, 14-18a), siemens.
+struct SlotConductance {
+  double g1 = 0.0, g12 = 0.0;
+};
+SlotConductance patchSlotConductance(double frequency, double width, double length);
+// Inset depths: Matin & Sayeed curve fit y0 = 1e-4 P(er) L / 2 (50 ohm), and the cos^2 rule
+// y0 = L / pi acos(sqrt(z0 / R_in(0))).
+double insetDepthMatinSayeed(double er, double length);
+double insetDepthCos2(double frequency, double width, double length, double z0);
 
 }  // namespace tagforge::geometry

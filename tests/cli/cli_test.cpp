@@ -1,1 +1,213 @@
+// End-to-end tests of the tagforge command: exit codes, messages, --json, and that bad input
+// writes no output file and leaves an earlier one intact.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "core/json_reader.h"
+
+namespace fs = std::filesystem;
+using tagforge::Json;
+
+namespace {
+
+struct RunResult {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() / ("tagforge_cli_" + std::to_string(rd()) + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  RunResult run(const std::string& args) const {
+    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
+    const std::string cmd = std::string(TAGFORGE_CLI) + " " + args + " >" + o.string() + " 2>" + e.string() + " </dev/null";
+    const int status = std::system(cmd.c_str());
+    RunResult r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(o);
+    r.err = slurp(e);
+    fs::remove(o);
+    fs::remove(e);
+    return r;
+  }
+  fs::path write(const std::string& name, const std::string& text) const {
+    const fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+  }
+  // Files in the test folder other than the inputs we wrote.
+  std::vector<std::string> outputs(const std::vector<std::string>& inputs) const {
+    std::vector<std::string> out;
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+      const std::string n = entry.path().filename().string();
+      if (std::find(inputs.begin(), inputs.end(), n) == inputs.end()) out.push_back(n);
+    }
+    return out;
+  }
+  // Runs `mesh SPEC -o out.stl` on a spec text and checks: exit 2, the message names the file
+  // and the pointer, and no file was written.
+  void expectBadSpec(const std::string& spec, const std::string& pointer, const std::string& words) {
+    const fs::path in = write("spec.json", spec);
+    const RunResult r = run("mesh " + in.string() + " -o " + (dir_ / "out.stl").string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    const std::string expected = "error: " + in.string() + ": " + pointer + ": ";
+    EXPECT_NE(r.err.find(expected), std::string::npos) << "stderr: " << r.err << "\nexpected: " << expected;
+    EXPECT_NE(r.err.find(words), std::string::npos) << "stderr: " << r.err << "\nexpected words: " << words;
+    EXPECT_EQ(outputs({"spec.json"}), std::vector<std::string>{}) << "an output file was written";
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+
+  fs::path dir_;
+};
+
+const std::string kGood = R"({"type": "cr_array_tag", "bits": "101", "d_x": "75 mm", "n_y": 2, "p_y": "36 mm",
+  "cr": {"a1": "23 mm", "a2": "23 mm", "a3": "69.1 mm"}, "base": {"thickness": "3 mm", "margin": "3 mm"}})";
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string t = kGood;
+  const size_t at = t.find(from);
+  if (at == std::string::npos) throw std::logic_error("test bug: no " + from);
+  t.replace(at, from.size(), to);
+  return t;
+}
+
+}  // namespace
+
+TEST_F(Cli, GoodSpecWritesStlAndJsonSummary) {
+  const fs::path in = write("spec.json", kGood);
+  const fs::path out = dir_ / "tag.stl";
+  const RunResult r = run("mesh " + in.string() + " -o " + out.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+  const Json j = Json::parse(r.out);  // stdout is exactly one JSON object
+  for (const char* key : {"triangles", "area_m2", "bbox_min_m", "bbox_max_m", "closed", "volume_m3", "mass_kg", "parts"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["closed"], false);
+  EXPECT_TRUE(j["volume_m3"].is_null());
+  EXPECT_TRUE(j["mass_kg"].is_null());
+  EXPECT_EQ(j["parts"].size(), 2u * 2u * 3u + 1u);
+  EXPECT_EQ(outputs({"spec.json"}), std::vector<std::string>{"tag.stl"});  // no temporary left
+}
+
+TEST_F(Cli, SolidHasVolumeAndMass) {
+  const fs::path in = write("spec.json", kGood);
+  const RunResult r = run("info " + in.string() + " --solid --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_EQ(j["closed"], true);
+  ASSERT_TRUE(j["volume_m3"].is_number());
+  EXPECT_NEAR(j["mass_kg"].get<double>(), 2700.0 * j["volume_m3"].get<double>(), 1e-9);
+}
+
+TEST_F(Cli, InfoOnMeshFileHonoursUnits) {
+  const fs::path in = write("plate.json", R"({"type": "plate", "width": "100 mm", "height": "50 mm"})");
+  ASSERT_EQ(run("mesh " + in.string() + " -o " + (dir_ / "plate.obj").string() + " --units mm").code, 0);
+  const RunResult r = run("info " + (dir_ / "plate.obj").string() + " --units mm --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_NEAR(j["area_m2"].get<double>(), 0.005, 1e-12);
+  EXPECT_EQ(j["triangles"], 2);
+}
+
+TEST_F(Cli, HelpOnEveryCommand) {
+  for (const char* cmd : {"", "mesh ", "info "}) {
+    const RunResult r = run(std::string(cmd) + "--help");
+    EXPECT_EQ(r.code, 0) << cmd;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd << r.out;
+  }
+}
+
+TEST_F(Cli, UsageErrorsExit2) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("mesh").code, 2);
+}
+
+TEST_F(Cli, BadUnknownKey) { expectBadSpec(with("\"n_y\": 2", "\"n_y\": 2, \"nY\": 3"), "/nY", "unknown key"); }
+TEST_F(Cli, BadUnknownNestedKey) { expectBadSpec(with("\"a1\": \"23 mm\"", "\"a1\": \"23 mm\", \"size\": 1"), "/cr/size", "unknown key"); }
+TEST_F(Cli, BadWrongType) { expectBadSpec(with("\"n_y\": 2", "\"n_y\": \"two\""), "/n_y", "expected an integer"); }
+TEST_F(Cli, BadWrongTypeObject) { expectBadSpec(with("\"cr\": {", "\"cr\": 5, \"x\": {"), "/cr", "expected an object"); }
+TEST_F(Cli, BadMissingField) { expectBadSpec(with("\"d_x\": \"75 mm\", ", ""), "/d_x", "missing required field"); }
+TEST_F(Cli, BadMissingType) { expectBadSpec(R"({"width": 1})", "/type", "missing required field"); }
+TEST_F(Cli, BadZeroLength) { expectBadSpec(with("\"a1\": \"23 mm\"", "\"a1\": 0"), "/cr/a1", "out of range"); }
+TEST_F(Cli, BadNegativeLength) { expectBadSpec(with("\"d_x\": \"75 mm\"", "\"d_x\": \"-75 mm\""), "/d_x", "out of range"); }
+TEST_F(Cli, BadNaNLength) { expectBadSpec(with("\"a3\": \"69.1 mm\"", "\"a3\": \"NaN mm\""), "/cr/a3", "number"); }
+TEST_F(Cli, BadUnknownUnit) { expectBadSpec(with("\"p_y\": \"36 mm\"", "\"p_y\": \"36 mil\""), "/p_y", "unknown length unit 'mil'"); }
+TEST_F(Cli, BadBits) { expectBadSpec(with("\"101\"", "\"10x1\""), "/bits", "must be '0' or '1'"); }
+TEST_F(Cli, BadOverlappingCrsAlongX) { expectBadSpec(with("\"75 mm\"", "\"50 mm\""), "/d_x", "overlap"); }
+TEST_F(Cli, BadOverlappingCrsAlongY) { expectBadSpec(with("\"36 mm\"", "\"20 mm\""), "/p_y", "overlap"); }
+TEST_F(Cli, BadUnknownType) { expectBadSpec(R"({"type": "horn"})", "/type", "unknown spec type"); }
+TEST_F(Cli, BadPlateTransform) {
+  expectBadSpec(R"({"type": "plate", "width": 1, "height": 1, "transform": {"rotate_deg": [0, 0]}})", "/transform/rotate_deg", "3 angles");
+}
+
+TEST_F(Cli, BadJsonSyntax) {
+  const fs::path in = write("spec.json", "{\"type\": \"plate\", ");
+  const RunResult r = run("mesh " + in.string() + " -o " + (dir_ / "out.stl").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("error: " + in.string() + ": invalid JSON"), std::string::npos) << r.err;
+  EXPECT_EQ(outputs({"spec.json"}), std::vector<std::string>{});
+}
+
+TEST_F(Cli, BadUnreadableMeshFile) {
+  const fs::path missing = dir_ / "nope.stl";
+  const RunResult r = run("info " + missing.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("error: " + missing.string() + ": "), std::string::npos) << r.err;
+  const RunResult m = run("mesh " + missing.string() + " -o " + (dir_ / "out.obj").string());
+  EXPECT_EQ(m.code, 2);
+  EXPECT_EQ(outputs({}), std::vector<std::string>{});
+}
+
+TEST_F(Cli, BadEmptyMeshFile) {
+  const fs::path empty = write("empty.stl", "");
+  const RunResult r = run("mesh " + empty.string() + " -o " + (dir_ / "out.obj").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("error: " + empty.string() + ": "), std::string::npos) << r.err;
+  EXPECT_EQ(outputs({"empty.stl"}), std::vector<std::string>{});
+}
+
+TEST_F(Cli, BadMeshReferencedFromSpec) {
+  const fs::path in = write("spec.json", R"({"type": "mesh", "file": "missing.stl", "units": "mm"})");
+  const RunResult r = run("info " + in.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("missing.stl"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, BadUnitsFlagAndFormat) {
+  const fs::path in = write("spec.json", kGood);
+  RunResult r = run("mesh " + in.string() + " -o " + (dir_ / "out.stl").string() + " --units furlong");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("error: --units: unknown length unit 'furlong'"), std::string::npos) << r.err;
+  r = run("mesh " + in.string() + " -o " + (dir_ / "out.xyz").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown mesh format"), std::string::npos) << r.err;
+  EXPECT_EQ(outputs({"spec.json"}), std::vector<std::string>{});
+}
+
+TEST_F(Cli, FailedRunLeavesEarlierOutputIntact) {
+  const fs::path out = write("out.stl", "earlier result");
+  const fs::path in = write("spec.json", with("\"101\"", "\"102\""));
+  const RunResult r = run("mesh " + in.string() + " -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(slurp(out), "earlier result");
+  EXPECT_EQ(outputs({"spec.json", "out.stl"}), std::vector<std::string>{});
+}

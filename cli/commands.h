@@ -1,0 +1,15 @@
+#pragma once
+// Subcommand registration. cli/ is the only place that knows about files, flags and exit codes.
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace tagforge::cli {
+
+// Each register function adds its subcommand and returns the action to run when it is chosen;
+// the action returns the exit code.
+using Action = std::function<int()>;
+Action registerMesh(CLI::App& app);
+Action registerInfo(CLI::App& app);
+
+}  // namespace tagforge::cli
