@@ -3,5 +3,6 @@ add_executable(tagforge
   json_out.cpp
   cmd_mesh.cpp
   cmd_info.cpp
+  cmd_rcs.cpp
   input.cpp)
-target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid CLI11::CLI11 tagforge::warnings)
+target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em CLI11::CLI11 tagforge::warnings)

@@ -11,5 +11,6 @@ namespace tagforge::cli {
 using Action = std::function<int()>;
 Action registerMesh(CLI::App& app);
 Action registerInfo(CLI::App& app);
+Action registerRcs(CLI::App& app);
 
 }  // namespace tagforge::cli

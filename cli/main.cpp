@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   std::map<std::string, cli::Action> actions;
   actions["mesh"] = cli::registerMesh(app);
   actions["info"] = cli::registerInfo(app);
+  actions["rcs"] = cli::registerRcs(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -3,6 +3,7 @@ add_library(tagforge_core
   units.cpp
   json_reader.cpp
   atomic_file.cpp
+  sha256.cpp
   log.cpp)
 add_library(tagforge::core ALIAS tagforge_core)
 target_include_directories(tagforge_core PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)

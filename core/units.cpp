@@ -154,4 +154,37 @@ double parseQuantity(std::string_view text_in, Quantity q) {
                               "' in '" + text + "'; allowed: " + acceptedUnits(q));
 }
 
+std::vector<double> parseValueList(std::string_view text, Quantity q) {
+  const std::string t = trim(text);
+  if (t.empty()) throw std::invalid_argument("empty list");
+  std::vector<double> out;
+  if (t.find(':') != std::string::npos) {
+    std::vector<std::string> parts;
+    size_t start = 0;
+    for (size_t i = 0; i <= t.size(); ++i)
+      if (i == t.size() || t[i] == ':') {
+        parts.push_back(t.substr(start, i - start));
+        start = i + 1;
+      }
+    if (parts.size() != 3) throw std::invalid_argument("'" + t + "': a range is start:stop:step");
+    const double a = parseQuantity(parts[0], q), b = parseQuantity(parts[1], q), step = parseQuantity(parts[2], q);
+    if (!(step > 0)) throw std::invalid_argument("'" + t + "': the step must be > 0");
+    if (b < a) throw std::invalid_argument("'" + t + "': stop is below start");
+    const double n = (b - a) / step;
+    if (n > 1e7) throw std::invalid_argument("'" + t + "': more than 10^7 values");
+    const auto count = static_cast<size_t>(std::floor(n + 1e-9)) + 1;
+    for (size_t i = 0; i < count; ++i) out.push_back(a + static_cast<double>(i) * step);
+    // Land exactly on stop when it lies on the grid (avoids 64.99999 for 30:65:5).
+    if (std::abs(out.back() - b) <= 1e-9 * step) out.back() = b;
+    return out;
+  }
+  size_t start = 0;
+  for (size_t i = 0; i <= t.size(); ++i)
+    if (i == t.size() || t[i] == ',') {
+      out.push_back(parseQuantity(t.substr(start, i - start), q));
+      start = i + 1;
+    }
+  return out;
+}
+
 }  // namespace tagforge

@@ -4,6 +4,7 @@
 // A bare number is SI (m, Hz, s, W, m^2, linear gain), except angles: a bare angle is degrees.
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace tagforge {
 
@@ -22,6 +23,12 @@ double parseQuantity(std::string_view text, Quantity q);
 std::string formatQuantity(double si, Quantity q);
 // A bare JSON number for quantity q, in SI (degrees -> radians for angles).
 double bareToSi(double value, Quantity q);
+
+// A CLI list or grid of values (CONVENTIONS, Command line): "45" (one value), "77GHz,79GHz"
+// (a list) or "30:65:5" / "76GHz:81GHz:0.5GHz" (start:stop:step, stop included when it lies on
+// the grid within 1e-9 of a step). Values are converted like parseQuantity (bare angles are
+// degrees). Throws std::invalid_argument with a message saying what is wrong.
+std::vector<double> parseValueList(std::string_view text, Quantity q);
 
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kSpeedOfLight = 299792458.0;  // m/s

@@ -86,8 +86,24 @@ std::vector<Rect> stripRects(const std::vector<Vec2>& c, double w) {
     }
     out.push_back(r);
   }
-  for (size_t k = 1; k < segs; ++k)
-    out.push_back({c[k] - Vec2(0.5 * w, 0.5 * w), c[k] + Vec2(0.5 * w, 0.5 * w)});
+  for (size_t k = 1; k < segs; ++k) out.push_back({c[k] - Vec2(0.5 * w, 0.5 * w), c[k] + Vec2(0.5 * w, 0.5 * w)});
+  return out;
+}
+
+// Boxes for the fabrication solid: one per segment, extended by w/2 at every bend (so
+// consecutive segments overlap in the bend square instead of touching along an edge only,
+// which CGAL's union refuses) and by `intoPatch` past both feed points into the patches.
+std::vector<Rect> stripPieceRects(const std::vector<Vec2>& c, double w, double intoPatch) {
+  std::vector<Rect> out;
+  const size_t segs = c.size() - 1;
+  for (size_t k = 0; k < segs; ++k) {
+    const Vec2 a = c[k], b = c[k + 1];
+    const Vec2 dir = (b - a) / (b - a).norm();
+    const Vec2 s0 = a - dir * (k > 0 ? 0.5 * w : intoPatch);
+    const Vec2 s1 = b + dir * (k + 1 < segs ? 0.5 * w : intoPatch);
+    const Vec2 half = dir.y() == 0.0 ? Vec2(0.0, 0.5 * w) : Vec2(0.5 * w, 0.0);
+    out.push_back({s0.cwiseMin(s1) - half, s0.cwiseMax(s1) + half});
+  }
   return out;
 }
 
@@ -264,8 +280,9 @@ VaaTagParams vaaCompleted(const VaaTagParams& in) {
     } else {
       p.inset_depth = insetDepthCos2(f, p.patch_width, p.patch_length, p.line_impedance);
       if (!std::isfinite(p.inset_depth))
-        bad("/patch/inset_rule", "the patch edge resistance is below line_impedance: no inset depth matches; "
-                                 "give patch.inset_depth or change the patch width");
+        bad("/patch/inset_rule",
+            "the patch edge resistance is below line_impedance: no inset depth matches; "
+            "give patch.inset_depth or change the patch width");
     }
   }
   if (!(p.pitch_x > 0.0)) p.pitch_x = std::max(0.5 * lambda0, p.patch_width + p.line_spacing);
@@ -279,14 +296,17 @@ VaaTagParams parseVaaTag(ObjectReader& r) {
   p.n = static_cast<int>(r.integer("n", p.n, Bounds::closed(1, 32)));
   p.m = static_cast<int>(r.integer("m", p.m, Bounds::closed(1, 32)));
   if (auto s = r.objectOptional("substrate")) {
-    p.permittivity = s->quantity("permittivity", Quantity::Dimensionless, p.permittivity, Bounds{1.0, 30.0, true, false});
+    p.permittivity =
+        s->quantity("permittivity", Quantity::Dimensionless, p.permittivity, Bounds{1.0, 30.0, true, false});
     p.substrate_thickness = s->quantity("thickness", Quantity::Length, p.substrate_thickness, Bounds::positive());
     p.loss_tangent = s->quantity("loss_tangent", Quantity::Dimensionless, p.loss_tangent, Bounds::closed(0.0, 0.1));
-    p.substrate_density = s->quantity("density", Quantity::Density, p.substrate_density, Bounds{0.0, 30000.0, true, false});
+    p.substrate_density =
+        s->quantity("density", Quantity::Density, p.substrate_density, Bounds{0.0, 30000.0, true, false});
     p.substrate_material = s->string("material", p.substrate_material);
     s->finish();
   }
-  p.line_impedance = r.quantity("line_impedance", Quantity::Dimensionless, p.line_impedance, Bounds::closed(10.0, 200.0));
+  p.line_impedance =
+      r.quantity("line_impedance", Quantity::Dimensionless, p.line_impedance, Bounds::closed(10.0, 200.0));
   p.line_width = r.quantity("line_width", Quantity::Length, 0.0, Bounds::positive());
   p.line_spacing = r.quantity("line_spacing", Quantity::Length, 0.0, Bounds::positive());
   p.lambda_g = r.quantity("lambda_g", Quantity::Length, 0.0, Bounds::positive());
@@ -295,42 +315,46 @@ VaaTagParams parseVaaTag(ObjectReader& r) {
   if (const Json* pitch = r.rawOptional("pitch")) {
     if (pitch->is_array()) {
       if (pitch->size() != 2)
-        r.fail("pitch", "expected a length or an array of two lengths [x, y], got an array of " +
-                            std::to_string(pitch->size()));
+        r.fail("pitch",
+               "expected a length or an array of two lengths [x, y], got an array of " + std::to_string(pitch->size()));
       p.pitch_x = ObjectReader::quantityValue((*pitch)[0], Quantity::Length, r.file(),
                                               jsonPointerChild(r.pointer("pitch"), 0), Bounds::positive());
       p.pitch_y = ObjectReader::quantityValue((*pitch)[1], Quantity::Length, r.file(),
                                               jsonPointerChild(r.pointer("pitch"), 1), Bounds::positive());
     } else {
-      p.pitch_x = p.pitch_y = ObjectReader::quantityValue(*pitch, Quantity::Length, r.file(), r.pointer("pitch"),
-                                                          Bounds::positive());
+      p.pitch_x = p.pitch_y =
+          ObjectReader::quantityValue(*pitch, Quantity::Length, r.file(), r.pointer("pitch"), Bounds::positive());
     }
   }
   if (auto pr = r.objectOptional("patch")) {
     p.patch_width = pr->quantity("width", Quantity::Length, 0.0, Bounds::positive());
     p.patch_length = pr->quantity("length", Quantity::Length, 0.0, Bounds::positive());
     const std::string rule = pr->string("inset_rule", "matin_sayeed");
-    if (rule == "matin_sayeed") p.inset_rule = VaaInsetRule::MatinSayeed;
-    else if (rule == "cos2") p.inset_rule = VaaInsetRule::Cos2;
-    else pr->fail("inset_rule", "unknown inset rule '" + rule + "'; allowed: matin_sayeed, cos2");
+    if (rule == "matin_sayeed")
+      p.inset_rule = VaaInsetRule::MatinSayeed;
+    else if (rule == "cos2")
+      p.inset_rule = VaaInsetRule::Cos2;
+    else
+      pr->fail("inset_rule", "unknown inset rule '" + rule + "'; allowed: matin_sayeed, cos2");
     p.inset_depth = pr->quantity("inset_depth", Quantity::Length, -1.0, Bounds::nonNegative());
     if (pr->has("inset_depth") && pr->has("inset_rule"))
       pr->fail("inset_rule", "give either inset_depth or inset_rule, not both");
     p.inset_gap = pr->quantity("inset_gap", Quantity::Length, 0.0, Bounds::positive());
     pr->finish();
   }
-  p.copper_thickness = r.quantity("copper_thickness", Quantity::Length, p.copper_thickness, Bounds{0.0, 1e-3, true, false});
-  p.copper_density = r.quantity("copper_density", Quantity::Density, p.copper_density, Bounds{0.0, 30000.0, true, false});
+  p.copper_thickness =
+      r.quantity("copper_thickness", Quantity::Length, p.copper_thickness, Bounds{0.0, 1e-3, true, false});
+  p.copper_density =
+      r.quantity("copper_density", Quantity::Density, p.copper_density, Bounds{0.0, 30000.0, true, false});
   p.margin = r.quantity("margin", Quantity::Length, -1.0, Bounds::nonNegative());
   r.finish();
   // Completion, consistency and routing checks report their pointer relative to this object.
+  // Returns the completed parameters, so the spec carries the numbers actually used.
   try {
-    const VaaLayout lay = vaaLayout(p);
-    (void)lay;
+    return vaaLayout(p).params;
   } catch (const InputError& e) {
     throw InputError(r.file(), r.pointer() + e.pointer(), e.message());
   }
-  return p;
 }
 
 // ---------------------------------------------------------------- layout and routing
@@ -473,8 +497,8 @@ Mesh makeVaaTag(const VaaTagParams& params) {
   for (size_t k = 0; k < lay.lines.size(); ++k) {
     const uint32_t pid = mesh.part(lineName(k));
     for (const Rect& r : stripRects(lay.lines[k].centreline, p.line_width))
-      mesh.addConvexPolygon({at(r.lo, 0.0), at({r.hi.x(), r.lo.y()}, 0.0), at(r.hi, 0.0), at({r.lo.x(), r.hi.y()}, 0.0)},
-                            pid);
+      mesh.addConvexPolygon(
+          {at(r.lo, 0.0), at({r.hi.x(), r.lo.y()}, 0.0), at(r.hi, 0.0), at({r.lo.x(), r.hi.y()}, 0.0)}, pid);
   }
   // Ground: seen from above through the substrate, so its normal is +z like the top copper.
   const double zg = -p.substrate_thickness;
@@ -483,6 +507,10 @@ Mesh makeVaaTag(const VaaTagParams& params) {
                         mesh.part("ground"));
   mesh.weld(1e-9);
   return mesh;
+}
+
+double vaaPieceFeedOverlap(const VaaTagParams& p) {
+  return std::min(0.5 * p.line_width, 0.5 * (p.patch_length - p.inset_depth));
 }
 
 std::vector<SolidPiece> vaaPieces(const VaaTagParams& params, const FabricationParams& /*fab*/) {
@@ -504,8 +532,10 @@ std::vector<SolidPiece> vaaPieces(const VaaTagParams& params, const FabricationP
         for (const Vec2& v : poly) b.extend(v);
         copper(b.min(), b.max(), 0.0, t, patchName(i, j));
       }
+  const double intoPatch = vaaPieceFeedOverlap(p);
   for (size_t k = 0; k < lay.lines.size(); ++k)
-    for (const Rect& r : stripRects(lay.lines[k].centreline, p.line_width)) copper(r.lo, r.hi, 0.0, t, lineName(k));
+    for (const Rect& r : stripPieceRects(lay.lines[k].centreline, p.line_width, intoPatch))
+      copper(r.lo, r.hi, 0.0, t, lineName(k));
   return out;
 }
 

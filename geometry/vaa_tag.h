@@ -8,10 +8,9 @@
 // y = (j - (m-1)/2) pitch_y), top copper at z = 0, ground plane at z = -substrate_thickness.
 // Every patch is resonant along y (length along y, width along x) and fed from its -y edge
 // through an inset notch, so all elements have the same orientation (y-polarised).
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "geometry/generators.h"
 
@@ -24,22 +23,22 @@ enum class VaaInsetRule {
 };
 
 struct VaaTagParams {
-  double frequency = 24.125e9;   // Hz, design (centre) frequency
-  int n = 4;                     // elements along x
-  int m = 4;                     // elements along y (must be even, see docs)
+  double frequency = 24.125e9;  // Hz, design (centre) frequency
+  int n = 4;                    // elements along x
+  int m = 4;                    // elements along y (must be even, see docs)
   // Filled in by parseVaaTag / vaaCompleted (see vaa_tag.cpp for the full table).
   // A zero (or negative, where marked) in a "computed" field means "use the closed-form default".
   double permittivity = 3.55;
   double substrate_thickness = 0.508e-3;
   double loss_tangent = 0.0027;
-  double lambda_g = 0.0;         // m, guided wavelength of the lines (0: computed)
-  double max_spread_lambda_g = 9.0;  // longest - shortest line, in guided wavelengths
-  double pitch_x = 0.0, pitch_y = 0.0;  // m, element spacing (0: computed)
+  double lambda_g = 0.0;                         // m, guided wavelength of the lines (0: computed)
+  double max_spread_lambda_g = 9.0;              // longest - shortest line, in guided wavelengths
+  double pitch_x = 0.0, pitch_y = 0.0;           // m, element spacing (0: computed)
   double patch_width = 0.0, patch_length = 0.0;  // m (length along the resonant direction y) (0: computed)
   double inset_depth = -1.0, inset_gap = 0.0;    // m (inset_depth < 0: computed by inset_rule; inset_gap 0: computed)
-  double line_width = 0.0;       // m, microstrip line width (0: computed)
-  double copper_thickness = 35e-6;  // m
-  double margin = -1.0;          // m, substrate beyond the outermost copper (patches and lines) (< 0: computed)
+  double line_width = 0.0;                       // m, microstrip line width (0: computed)
+  double copper_thickness = 35e-6;               // m
+  double margin = -1.0;               // m, substrate beyond the outermost copper (patches and lines) (< 0: computed)
   double substrate_density = 1790.0;  // kg/m^3 (RO4003C)
   double copper_density = 8960.0;     // kg/m^3
   // Added by the generator (defaults reproduce Hawkeye's tag):
@@ -51,10 +50,10 @@ struct VaaTagParams {
 
 // One centrosymmetric pair and the line that joins it.
 struct VaaPair {
-  int i0 = 0, j0 = 0;   // element (column along x, row along y), always in the lower half (j0 < m/2)
-  int i1 = 0, j1 = 0;   // its centrosymmetric partner (n-1-i0, m-1-j0)
-  double line_length = 0.0;   // m, physical length of the joining microstrip
-  int extra_lambda_g = 0;     // line_length = shortest + extra_lambda_g * lambda_g
+  int i0 = 0, j0 = 0;        // element (column along x, row along y), always in the lower half (j0 < m/2)
+  int i1 = 0, j1 = 0;        // its centrosymmetric partner (n-1-i0, m-1-j0)
+  double line_length = 0.0;  // m, physical length of the joining microstrip
+  int extra_lambda_g = 0;    // line_length = shortest + extra_lambda_g * lambda_g
   // Added by the generator:
   double routed_distance = 0.0;  // m, length of the unpadded route (before meanders / lane shift)
   int side = +1;                 // perimeter the route goes round: +1 right (+x), -1 left (-x)
@@ -64,9 +63,9 @@ struct VaaPair {
 // point of (i1, j1). Axis-parallel segments only; its length is the pair's line_length.
 struct VaaLine {
   std::vector<Eigen::Vector2d> centreline;
-  int teeth = 0;          // meander teeth on the perimeter segment
-  double amplitude = 0.0; // m, tooth amplitude (0: no teeth)
-  double shift = 0.0;     // m, outward shift of the perimeter segment used instead of teeth
+  int teeth = 0;           // meander teeth on the perimeter segment
+  double amplitude = 0.0;  // m, tooth amplitude (0: no teeth)
+  double shift = 0.0;      // m, outward shift of the perimeter segment used instead of teeth
 };
 
 // Everything the generator computes: completed parameters, the pair table, the routes and the
@@ -76,7 +75,7 @@ struct VaaLayout {
   std::vector<VaaPair> pairs;
   std::vector<VaaLine> lines;
   Eigen::Vector2d board_lo{0, 0}, board_hi{0, 0};  // substrate and ground outline (xy)
-  double shortest = 0.0;   // m, L_min (routed distance of the shortest route)
+  double shortest = 0.0;                           // m, L_min (routed distance of the shortest route)
   Eigen::Vector2d elementCentre(int i, int j) const;
   Eigen::Vector2d feedPoint(int i, int j) const;  // where the line meets the patch (notch bottom)
 };
@@ -84,7 +83,13 @@ struct VaaLayout {
 VaaTagParams parseVaaTag(ObjectReader& r);
 std::vector<VaaPair> vaaPairTable(const VaaTagParams& p);
 Mesh makeVaaTag(const VaaTagParams& p);
+// Pieces: "substrate" box, copper "ground" box below it, copper boxes for each convex patch piece
+// ("patch/i,j") and each line segment ("line/k"). Line boxes overlap at bends (each segment box
+// is extended by w/2 there) and reach vaaPieceFeedOverlap(p) into the patch at both feeds, so
+// pieces overlap in volume or share faces, never an edge only. The fabrication block is ignored
+// (the board has its own materials).
 std::vector<SolidPiece> vaaPieces(const VaaTagParams& p, const FabricationParams& fab);
+double vaaPieceFeedOverlap(const VaaTagParams& completed);
 
 // Completes the closed-form defaults and routes the lines. Throws InputError (pointer relative
 // to the spec object, no file) when the parameters are inconsistent; parseVaaTag reports the
@@ -100,16 +105,16 @@ struct PatchDimensions {
   double delta_l = 0.0;  // m, Hammerstad fringe extension of each radiating edge
   double length = 0.0;   // m, L = c / (2 f sqrt(eps_eff)) - 2 delta_l
 };
-// Transmission-line model (Balanis, Antenna Theory, 3rd ed., eqs. 14-1, 14-2, 14-6, 14-7).
+// Transmission-line model (Balanis, Antenna Theory, 3rd ed., Ch. 14; checked against Example 14.1).
 // width > 0: use that width instead of the design formula (L then follows from its eps_eff).
 PatchDimensions patchTransmissionLine(double frequency, double er, double h, double width = 0.0);
-// Microstrip effective permittivity, Hammerstad (Balanis 14-1 / Pozar 3.195 form, t = 0).
+// Microstrip effective permittivity, Hammerstad (the Pozar Sec. 3.8 form, t = 0; + 0.04 (1-u)^2 term for u < 1).
 double microstripEpsEff(double width, double er, double h);
-// Microstrip width for impedance z0, Hammerstad-Wheeler synthesis (Pozar, 4th ed., eq. 3.197).
+// Microstrip width for impedance z0, Hammerstad-Wheeler synthesis (Pozar, 4th ed., Sec. 3.8; Example 3.7).
 double microstripWidth(double z0, double er, double h);
 // Guided wavelength c / (f sqrt(eps_eff(width))).
 double guidedWavelength(double frequency, double width, double er, double h);
-// Radiating-slot conductance G1 and mutual conductance G12 (Balanis 14-12a, 14-18a), siemens.
+// Radiating-slot conductance G1 and mutual conductance G12 (Balanis Ch. 14; Example 14.3), siemens.
 struct SlotConductance {
   double g1 = 0.0, g12 = 0.0;
 };

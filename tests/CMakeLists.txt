@@ -23,3 +23,16 @@ target_compile_definitions(tagforge_tests_cli PRIVATE
   TAGFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(tagforge_tests_cli tagforge)
 gtest_discover_tests(tagforge_tests_cli DISCOVERY_TIMEOUT 60)
+
+add_executable(tagforge_tests_em
+  em/po_test.cpp
+  em/rcs_map_test.cpp
+  em/sbr_test.cpp
+  em/cr_comparison_test.cpp
+  em/po_solver_test.cpp
+  em/fastmath_test.cpp
+  em/sha256_test.cpp)
+target_link_libraries(tagforge_tests_em PRIVATE tagforge::em GTest::gtest_main tagforge::warnings)
+target_include_directories(tagforge_tests_em PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(tagforge_tests_em PRIVATE TAGFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(tagforge_tests_em DISCOVERY_TIMEOUT 60)

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -210,4 +211,53 @@ TEST_F(Cli, FailedRunLeavesEarlierOutputIntact) {
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(slurp(out), "earlier result");
   EXPECT_EQ(outputs({"spec.json", "out.stl"}), std::vector<std::string>{});
+}
+
+// ---- rcs
+
+TEST_F(Cli, RcsTrihedralMatchesClosedFormAndWritesMapAndSidecar) {
+  const fs::path in = write("tri.json", R"({"type": "trihedral", "a1": "23 mm", "a2": "23 mm", "a3": "23 mm"})");
+  const fs::path out = dir_ / "map.csv";
+  const RunResult r = run("rcs " + in.string() + " --freq 79GHz --theta 54.7356 --phi 45 --pol VV,HH -o " + out.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  ASSERT_EQ(j["samples"].size(), 2u);
+  for (const char* key : {"freq_hz", "theta_deg", "phi_deg", "pol", "rcs_m2", "rcs_dbsm", "s_re", "s_im"})
+    EXPECT_TRUE(j["samples"][0].contains(key)) << key;
+  for (const char* key : {"directions", "rays", "seconds"}) EXPECT_TRUE(j.contains(key)) << key;
+  const double lambda = 299792458.0 / 79e9, a = 0.023;
+  const double ref = 4 * 3.14159265358979323846 * std::pow(a, 4) / (3 * lambda * lambda);
+  EXPECT_NEAR(j["samples"][0]["rcs_dbsm"].get<double>(), 10 * std::log10(ref), 0.5);
+  const std::string csv = slurp(out);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "freq_hz,theta_deg,phi_deg,pol,rcs_m2,rcs_dbsm,s_re,s_im");
+  const Json side = Json::parse(slurp(dir_ / "map.json"));
+  for (const char* key : {"tool_version", "input", "input_sha256", "method", "rays_per_lambda", "max_bounces",
+                          "frequencies_hz", "theta_deg", "phi_deg", "polarizations", "wall_time_s"})
+    EXPECT_TRUE(side.contains(key)) << key;
+  EXPECT_EQ(side["method"], "sbr");
+  EXPECT_EQ(outputs({"tri.json"}).size(), 2u);
+}
+
+TEST_F(Cli, RcsBadFlagsExit2WithoutOutput) {
+  const fs::path in = write("tri.json", R"({"type": "trihedral", "a1": "23 mm", "a2": "23 mm", "a3": "23 mm"})");
+  const std::string base = "rcs " + in.string() + " -o " + (dir_ / "m.csv").string();
+  struct Case {
+    std::string flags, words;
+  } cases[] = {{"--freq 79furlong --theta 0", "error: --freq: unknown frequency unit 'furlong'"},
+               {"--freq 79GHz --theta 200", "error: --theta: theta must lie in [0, 180] deg"},
+               {"--freq 79GHz --theta 30:20:5", "error: --theta: "},
+               {"--freq 79GHz --theta 0 --pol XY", "error: --pol: unknown polarization 'XY'"},
+               {"--freq 79GHz --theta 0 --bistatic-theta 10", "error: --bistatic-theta: give both"},
+               {"--freq 79GHz --theta 0 --method fdtd", "error: "},
+               {"--freq 79GHz --theta 0 --rays-per-lambda 0", "error: "}};
+  for (const auto& c : cases) {
+    const RunResult r = run(base + " " + c.flags);
+    EXPECT_EQ(r.code, 2) << c.flags << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.words), std::string::npos) << c.flags << "\nstderr: " << r.err;
+    EXPECT_EQ(outputs({"tri.json"}), std::vector<std::string>{}) << c.flags;
+  }
+  const RunResult r = run("rcs " + in.string() + " -o " + (dir_ / "tri.csv").string() + " --freq 79GHz --theta 0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("would overwrite the input"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(in).substr(0, 9), "{\"type\": ");
 }

@@ -8,7 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
-#include <map>
+#include <limits>
 #include <random>
 #include <set>
 #include <sstream>
@@ -45,6 +45,23 @@ long eulerCharacteristic(const Mesh& m) {
     }
   return static_cast<long>(used.size()) - static_cast<long>(edges.size()) +
          static_cast<long>(m.numTriangles());
+}
+
+// Connected components of a triangle mesh (triangles joined through shared vertices).
+int components(const Mesh& m) {
+  std::vector<uint32_t> parent(m.numVertices());
+  for (uint32_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  auto find = [&](uint32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const Tri& t : m.triangles) {
+    parent[find(t[1])] = find(t[0]);
+    parent[find(t[2])] = find(t[0]);
+  }
+  std::set<uint32_t> roots;
+  for (const Tri& t : m.triangles) roots.insert(find(t[0]));
+  return static_cast<int>(roots.size());
 }
 
 // Everything unionPieces promises about its result, checked independently where possible.
@@ -97,7 +114,8 @@ double thickTrihedralVolume(double a, double t) {
 // ---------------------------------------------------------------- ray-parity oracle
 
 // Independent inside test: parity of the crossings of a ray with the triangles
-// (Moller-Trumbore), majority vote over three random directions.
+// (Moller-Trumbore), majority vote over three random directions. A small bounding-volume
+// hierarchy only skips triangles whose box the ray misses.
 class RayParity {
  public:
   explicit RayParity(const Mesh& m) {
@@ -106,24 +124,30 @@ class RayParity {
       tri.v0 = m.corner(t, 0);
       tri.e1 = m.corner(t, 1) - tri.v0;
       tri.e2 = m.corner(t, 2) - tri.v0;
+      tri.box.extend(m.corner(t, 0)).extend(m.corner(t, 1)).extend(m.corner(t, 2));
       tris_.push_back(tri);
+    }
+    if (!tris_.empty()) {
+      nodes_.resize(1);
+      buildInto(0, 0, tris_.size());
     }
   }
 
+  // Crossings of the ray o + s d, s > 0.
   int crossings(const Vec3& o, const Vec3& d) const {
+    const Vec3 inv = d.cwiseInverse();
     int n = 0;
-    for (const Tri3& t : tris_) {
-      const Vec3 p = d.cross(t.e2);
-      const double det = t.e1.dot(p);
-      if (det == 0.0) continue;  // ray parallel to the triangle's plane
-      const double inv = 1.0 / det;
-      const Vec3 s = o - t.v0;
-      const double u = s.dot(p) * inv;
-      if (u < 0.0 || u > 1.0) continue;
-      const Vec3 q = s.cross(t.e1);
-      const double v = d.dot(q) * inv;
-      if (v < 0.0 || u + v > 1.0) continue;
-      if (t.e2.dot(q) * inv > 0.0) ++n;
+    std::vector<size_t> stack = {0};
+    while (!stack.empty() && !nodes_.empty()) {
+      const Node& node = nodes_[stack.back()];
+      stack.pop_back();
+      if (!hitsBox(node.box, o, inv)) continue;
+      if (node.left == 0) {
+        for (size_t i = node.begin; i < node.end; ++i) n += hits(tris_[i], o, d);
+      } else {
+        stack.push_back(node.left);
+        stack.push_back(node.left + 1);
+      }
     }
     return n;
   }
@@ -142,27 +166,83 @@ class RayParity {
  private:
   struct Tri3 {
     Vec3 v0, e1, e2;
+    Eigen::AlignedBox3d box;
   };
+  struct Node {
+    Eigen::AlignedBox3d box;
+    size_t begin = 0, end = 0;
+    size_t left = 0;  // children at left, left + 1; 0 for a leaf
+  };
+
+  static int hits(const Tri3& t, const Vec3& o, const Vec3& d) {
+    const Vec3 p = d.cross(t.e2);
+    const double det = t.e1.dot(p);
+    if (det == 0.0) return 0;  // ray parallel to the triangle's plane
+    const double inv = 1.0 / det;
+    const Vec3 s = o - t.v0;
+    const double u = s.dot(p) * inv;
+    if (u < 0.0 || u > 1.0) return 0;
+    const Vec3 q = s.cross(t.e1);
+    const double v = d.dot(q) * inv;
+    if (v < 0.0 || u + v > 1.0) return 0;
+    return t.e2.dot(q) * inv > 0.0 ? 1 : 0;
+  }
+
+  static bool hitsBox(const Eigen::AlignedBox3d& b, const Vec3& o, const Vec3& inv) {
+    double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      double lo = (b.min()[a] - o[a]) * inv[a], hi = (b.max()[a] - o[a]) * inv[a];
+      if (lo > hi) std::swap(lo, hi);
+      t0 = std::max(t0, lo);
+      t1 = std::min(t1, hi);
+    }
+    return t0 <= t1;
+  }
+
+  // Node id covers triangles [begin, end); children are stored side by side.
+  void buildInto(size_t id, size_t begin, size_t end) {
+    Eigen::AlignedBox3d box, centres;
+    for (size_t i = begin; i < end; ++i) {
+      box.extend(tris_[i].box);
+      centres.extend(tris_[i].box.center());
+    }
+    nodes_[id].box = box;
+    nodes_[id].begin = begin;
+    nodes_[id].end = end;
+    nodes_[id].left = 0;
+    if (end - begin <= 4) return;
+    int axis;
+    centres.sizes().maxCoeff(&axis);
+    const size_t mid = (begin + end) / 2;
+    std::nth_element(tris_.begin() + static_cast<std::ptrdiff_t>(begin),
+                     tris_.begin() + static_cast<std::ptrdiff_t>(mid),
+                     tris_.begin() + static_cast<std::ptrdiff_t>(end),
+                     [axis](const Tri3& a, const Tri3& b) {
+                       return a.box.center()[axis] < b.box.center()[axis];
+                     });
+    const size_t left = nodes_.size();
+    nodes_.resize(left + 2);
+    nodes_[id].left = left;
+    buildInto(left, begin, mid);
+    buildInto(left + 1, mid, end);
+  }
+
   std::vector<Tri3> tris_;
+  std::vector<Node> nodes_;
 };
 
-// Samples `count` points uniformly in the mesh's bounding box enlarged by 5% on every side
-// (points CGAL calls boundary are redrawn) and compares CGAL's side-of-mesh with ray parity.
-// Returns the fraction of inside points.
-double expectSideAgreesWithRayParity(const Mesh& m, int count, uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  Eigen::AlignedBox3d box = m.bbox();
-  const Vec3 pad = 0.05 * box.sizes();
-  box.min() -= pad;
-  box.max() += pad;
-  std::uniform_real_distribution<double> ux(box.min().x(), box.max().x()),
-      uy(box.min().y(), box.max().y()), uz(box.min().z(), box.max().z());
+// Draws `count` points with `draw`, classifies them with CGAL's side-of-mesh (points CGAL calls
+// boundary are redrawn) and requires the ray-parity oracle to agree on every one. Returns the
+// number of points inside.
+template <class Draw>
+int expectSidesAgree(const Mesh& m, int count, std::mt19937_64& rng, Draw draw, const std::string& what) {
+  SCOPED_TRACE(what);
   std::vector<Vec3> pts;
   std::vector<int> side;
   int boundaryRedraws = 0;
   while (static_cast<int>(pts.size()) < count) {
     std::vector<Vec3> batch;
-    for (int i = static_cast<int>(pts.size()); i < count; ++i) batch.emplace_back(ux(rng), uy(rng), uz(rng));
+    for (int i = static_cast<int>(pts.size()); i < count; ++i) batch.push_back(draw());
     const std::vector<int> s = cgalSideOfMesh(m, batch);
     for (size_t i = 0; i < batch.size(); ++i) {
       if (s[i] == 0) {
@@ -179,15 +259,58 @@ double expectSideAgreesWithRayParity(const Mesh& m, int count, uint64_t seed) {
   for (size_t i = 0; i < pts.size(); ++i) {
     const bool rayInside = oracle.inside(pts[i], rng);
     inside += side[i] > 0;
-    if (rayInside != (side[i] > 0)) {
-      if (++disagree <= 10)
-        ADD_FAILURE() << "point " << i << " (" << pts[i].transpose()
-                      << ") m: CGAL side " << side[i] << ", ray parity "
-                      << (rayInside ? "inside" : "outside");
-    }
+    if (rayInside != (side[i] > 0) && ++disagree <= 10)
+      ADD_FAILURE() << "point " << i << " (" << pts[i].transpose().format(Eigen::IOFormat(17))
+                    << ") m: CGAL side " << side[i] << ", ray parity "
+                    << (rayInside ? "inside" : "outside");
   }
-  EXPECT_EQ(disagree, 0) << "of " << pts.size() << " points (seed " << seed << ")";
-  return static_cast<double>(inside) / static_cast<double>(pts.size());
+  EXPECT_EQ(disagree, 0) << "of " << pts.size() << " points";
+  return inside;
+}
+
+// `count` points uniform in the bounding box enlarged by 5% on every side; the inside fraction
+// also estimates the volume (checked to 5 standard deviations).
+void expectSideAgreesWithRayParity(const Mesh& m, int count, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Eigen::AlignedBox3d box = m.bbox();
+  const Vec3 pad = 0.05 * box.sizes();
+  box.min() -= pad;
+  box.max() += pad;
+  std::uniform_real_distribution<double> ux(box.min().x(), box.max().x()),
+      uy(box.min().y(), box.max().y()), uz(box.min().z(), box.max().z());
+  std::ostringstream what;
+  what << count << " uniform points, seed " << seed;
+  const int inside = expectSidesAgree(m, count, rng, [&] { return Vec3(ux(rng), uy(rng), uz(rng)); },
+                                      what.str());
+  const double p = static_cast<double>(inside) / count;
+  ASSERT_GT(inside, 0);
+  const double monteCarloVolume = p * box.volume();
+  EXPECT_NEAR_REL(monteCarloVolume, m.signedVolume(), 5 * std::sqrt((1 - p) / (p * count)));
+}
+
+// `count` points near the surface: on a random triangle, moved along its normal by
+// +-(1 um .. 1 mm, log-uniform), both sides.
+void expectSideAgreesNearSurface(const Mesh& m, int count, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<size_t> tri(0, m.numTriangles() - 1);
+  std::uniform_real_distribution<double> u01(0.0, 1.0), logOffset(std::log(1e-6), std::log(1e-3));
+  auto draw = [&] {
+    const size_t t = tri(rng);
+    double a = u01(rng), b = u01(rng);
+    if (a + b > 1) {
+      a = 1 - a;
+      b = 1 - b;
+    }
+    const Vec3 onFace = m.corner(t, 0) + a * (m.corner(t, 1) - m.corner(t, 0)) + b * (m.corner(t, 2) - m.corner(t, 0));
+    const double offset = std::exp(logOffset(rng)) * (u01(rng) < 0.5 ? -1 : 1);
+    return Vec3(onFace + offset * m.triangleNormal(t));
+  };
+  std::ostringstream what;
+  what << count << " points near the surface, seed " << seed;
+  const int inside = expectSidesAgree(m, count, rng, draw, what.str());
+  // About half of them lie inside (less where the walls are thinner than the offset).
+  EXPECT_GT(inside, count / 5);
+  EXPECT_LT(inside, count * 4 / 5);
 }
 
 double seconds(std::chrono::steady_clock::time_point t0) {
@@ -258,6 +381,7 @@ TEST(SolidUnion, ThickTrihedralOfThreeOverlappingPrisms) {
   EXPECT_NEAR_REL(s.report.volume_m3, thickTrihedralVolume(a, t), 1e-9);
   EXPECT_EQ(eulerCharacteristic(s.mesh), 2);
   expectSideAgreesWithRayParity(s.mesh, 2000, 7);
+  expectSideAgreesNearSurface(s.mesh, 2000, 8);
 }
 
 TEST(SolidUnion, ReportsVolumeAndMassPerMaterial) {
@@ -304,6 +428,7 @@ TEST(SolidUnion, ManyTrihedralsOnABasePlate) {
   EXPECT_NEAR_REL(s.report.volume_m3, 12 * thickTrihedralVolume(a, t) + (hi - lo).prod(), 1e-9);
   EXPECT_EQ(eulerCharacteristic(s.mesh), 2);
   expectSideAgreesWithRayParity(s.mesh, 10000, 11);
+  expectSideAgreesNearSurface(s.mesh, 2000, 12);
 }
 
 // ---------------------------------------------------------------- failures and checks
@@ -360,7 +485,12 @@ TEST(SolidCheck, ClosedSelfIntersectionVolumeAndSide) {
   // Two boxes sharing only a corner vertex: closed (each edge used twice), not a manifold.
   Mesh corner = makeBox({0, 0, 0}, {1, 1, 1}, "a");
   corner.merge(makeBox({1, 1, 1}, {2, 2, 2}, "b"));
+  corner.weld();
   EXPECT_TRUE(cgalIsClosed(corner));
+  EXPECT_NEAR_REL(cgalVolume(corner), 2.0, 1e-12);
+  EXPECT_EQ(cgalSideOfMesh(corner, {{0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}, {1.5, 0.5, 0.5}}),
+            (std::vector<int>{1, 1, -1}));
+  EXPECT_THROW(cgalSideOfMesh(open, {{0.01, 0.01, 0.01}}), InternalError);
 
   // Two overlapping boxes merely appended intersect each other.
   Mesh both = box;
@@ -373,6 +503,133 @@ TEST(SolidCheck, ClosedSelfIntersectionVolumeAndSide) {
   const std::vector<int> side =
       cgalSideOfMesh(box, {{0.01, 0.01, 0.01}, {0.03, 0.01, 0.01}, {0.02, 0.01, 0.01}, {0, 0, 0}});
   EXPECT_EQ(side, (std::vector<int>{1, -1, 0, 0}));
+}
+
+}  // namespace
+}  // namespace tagforge::geometry
+
+namespace tagforge::geometry {
+namespace {
+
+// MilliSign tag (bits 11000101, 8 rows of 23/23/69.1 mm CRs, 75 mm bit pitch, 36 mm row pitch).
+CrArrayParams milliSign(double tiltRad = 0.0, TrihedralFaces faces = TrihedralFaces::Triangular) {
+  CrArrayParams p;
+  p.bits = "11000101";
+  p.d_x = 0.075;
+  p.n_y = 8;
+  p.p_y = 0.036;
+  p.a1 = p.a2 = 0.023;
+  p.a3 = 0.0691;
+  p.tilt = tiltRad;
+  p.faces = faces;
+  p.base_thickness = 0.003;
+  p.margin = 0.003;
+  return p;
+}
+
+FabricationParams aluminium() {
+  FabricationParams f;
+  f.wall_thickness = 0.002;
+  f.density = 2700.0;
+  f.material = "aluminium";
+  return f;
+}
+
+// Bounds every union must respect: at least the largest piece, at most the sum of the pieces.
+void expectVolumeBounds(const Solid& s, const std::vector<SolidPiece>& pieces) {
+  double sum = 0.0, largest = 0.0;
+  for (const auto& p : pieces) {
+    const double v = p.mesh.signedVolume();
+    sum += v;
+    largest = std::max(largest, v);
+  }
+  EXPECT_GT(s.report.volume_m3, largest);
+  EXPECT_LT(s.report.volume_m3, sum);
+}
+
+void checkTag(const CrArrayParams& p, const std::string& what, uint64_t seed) {
+  const FabricationParams fab = aluminium();
+  const std::vector<SolidPiece> pieces = crArrayPieces(p, fab);
+  ASSERT_EQ(pieces.size(), static_cast<size_t>(3 * crCount(p) + 1));
+  const auto t0 = std::chrono::steady_clock::now();
+  const Solid s = unionPieces(pieces);
+  const double dt = seconds(t0);
+  std::cout << "[ SOLID    ] " << what << ": " << pieces.size() << " pieces, union " << dt
+            << " s, " << s.mesh.numTriangles() << " triangles, volume " << s.report.volume_m3 * 1e6
+            << " cm^3, mass " << s.report.mass_kg * 1e3 << " g\n";
+  expectValidSolid(s, what);
+  expectVolumeBounds(s, pieces);
+  ASSERT_EQ(s.report.materials.size(), 1u);
+  EXPECT_NEAR_REL(s.report.materials[0].volume_m3, s.report.volume_m3, 1e-9);
+  EXPECT_NEAR_REL(s.report.mass_kg, fab.density * s.report.volume_m3, 1e-9);
+  // One connected body: every CR is fused to the base plate. (Its genus is not 0: where the
+  // walls of neighbouring CRs overlap they close tunnels over the base plate.)
+  EXPECT_EQ(components(s.mesh), 1);
+  std::cout << "[ SOLID    ] " << what << ": genus " << (2 - eulerCharacteristic(s.mesh)) / 2 << "\n";
+  const auto t1 = std::chrono::steady_clock::now();
+  expectSideAgreesWithRayParity(s.mesh, 10000, seed);
+  expectSideAgreesNearSurface(s.mesh, 2000, seed + 1);
+  std::cout << "[ SOLID    ] " << what << ": side-of-mesh vs ray parity on 12000 points " << seconds(t1)
+            << " s\n";
+}
+
+TEST(SolidCrArray, MilliSignTagIsAClosedSolidAgreeingWithRayParity) {
+  checkTag(milliSign(), "MilliSign tag", 2024);
+}
+
+TEST(SolidCrArray, TiltedTwentyDegrees) {
+  CrArrayParams p = milliSign(20.0 * kPi / 180.0);
+  // Tilted, the 2 mm walls reach 3.34 mm below the tag plane: crArrayPieces wants a thicker base.
+  p.base_thickness = 0.004;
+  checkTag(p, "MilliSign tag, tilt 20 deg", 2025);
+}
+
+// The square-face trihedral's pieces are three axis-aligned boxes [-t, a_u] x [-t, a_v] x [-t, 0]:
+// the union's volume follows by inclusion-exclusion. Rotated and moved, it must not change.
+TEST(SolidTrihedral, SquareFacePiecesHaveTheAnalyticVolume) {
+  const TrihedralParams p{0.023, 0.031, 0.0691, TrihedralFaces::Square};
+  const FabricationParams fab = aluminium();
+  const double t = fab.wall_thickness;
+  const double a1 = p.a1 + t, a2 = p.a2 + t, a3 = p.a3 + t;  // grown edges
+  const double expected = t * (a2 * a3 + a3 * a1 + a1 * a2) - t * t * (a1 + a2 + a3) + t * t * t;
+  Eigen::Affine3d xf = Eigen::Affine3d::Identity();
+  xf.rotate(Eigen::AngleAxisd(0.3, Vec3(1, 2, 3).normalized()));
+  xf.translation() = Vec3(-0.1, 0.02, 0.005);
+  for (const bool moved : {false, true}) {
+    std::vector<SolidPiece> pieces = trihedralPieces(p, fab, "cr/");
+    ASSERT_EQ(pieces.size(), 3u);
+    if (moved)
+      for (auto& piece : pieces) piece.mesh.transform(xf);
+    const Solid s = unionPieces(pieces);
+    expectValidSolid(s, moved ? "square trihedral, moved" : "square trihedral");
+    EXPECT_NEAR_REL(s.report.volume_m3, expected, 1e-9) << (moved ? "moved" : "canonical");
+    EXPECT_NEAR_REL(s.report.mass_kg, fab.density * expected, 1e-9);
+    EXPECT_EQ(eulerCharacteristic(s.mesh), 2);
+    expectSideAgreesWithRayParity(s.mesh, 10000, moved ? 5 : 6);
+    expectSideAgreesNearSurface(s.mesh, 2000, moved ? 15 : 16);
+  }
+}
+
+// Equal edges: trihedralPieces' triangular plates are exactly the hand-made thick trihedral.
+TEST(SolidTrihedral, TriangularPiecesWithEqualEdgesHaveTheAnalyticVolume) {
+  const double a = 0.023;
+  const FabricationParams fab = aluminium();
+  const Solid s = unionPieces(trihedralPieces({a, a, a, TrihedralFaces::Triangular}, fab));
+  expectValidSolid(s, "triangular trihedral");
+  EXPECT_NEAR_REL(s.report.volume_m3, thickTrihedralVolume(a, fab.wall_thickness), 1e-9);
+  EXPECT_EQ(eulerCharacteristic(s.mesh), 2);
+}
+
+TEST(SolidTrihedral, TriangularPiecesWithUnequalEdges) {
+  const FabricationParams fab = aluminium();
+  const std::vector<SolidPiece> pieces =
+      trihedralPieces({0.023, 0.023, 0.0691, TrihedralFaces::Triangular}, fab);
+  const Solid s = unionPieces(pieces);
+  expectValidSolid(s, "unequal triangular trihedral");
+  expectVolumeBounds(s, pieces);
+  EXPECT_EQ(eulerCharacteristic(s.mesh), 2);
+  expectSideAgreesWithRayParity(s.mesh, 10000, 8);
+  expectSideAgreesNearSurface(s.mesh, 2000, 9);
 }
 
 }  // namespace

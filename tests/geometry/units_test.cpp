@@ -69,3 +69,23 @@ TEST(JsonReader, EscapesPointerTokens) {
   EXPECT_EQ(jsonPointerChild("/x", "a/b~c"), "/x/a~1b~0c");
   EXPECT_EQ(jsonPointerChild("/x", size_t{3}), "/x/3");
 }
+
+TEST(Units, ValueListsAndRanges) {
+  const auto th = parseValueList("30:65:5", Quantity::Angle);
+  ASSERT_EQ(th.size(), 8u);
+  EXPECT_NEAR_REL(th.front(), degToRad(30), 1e-15);
+  EXPECT_EQ(th.back(), degToRad(65));
+  EXPECT_EQ(parseValueList("45", Quantity::Angle).size(), 1u);
+  const auto f = parseValueList("77GHz,79GHz,81GHz", Quantity::Frequency);
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_NEAR_REL(f[1], 79e9, 1e-15);
+  const auto fr = parseValueList("76GHz:81GHz:0.5GHz", Quantity::Frequency);
+  ASSERT_EQ(fr.size(), 11u);
+  EXPECT_NEAR_REL(fr.back(), 81e9, 1e-15);
+  const auto two = parseValueList("0:90:2", Quantity::Angle);
+  EXPECT_EQ(two.size(), 46u);
+  EXPECT_THROW(parseValueList("30:20:5", Quantity::Angle), std::invalid_argument);
+  EXPECT_THROW(parseValueList("30:40:0", Quantity::Angle), std::invalid_argument);
+  EXPECT_THROW(parseValueList("30:40", Quantity::Angle), std::invalid_argument);
+  EXPECT_THROW(parseValueList("79GHz,", Quantity::Frequency), std::invalid_argument);
+}

@@ -1,6 +1,8 @@
 // Planar Van Atta array tag: closed forms against textbook worked examples, the pair/line table
 // (centrosymmetry, whole-lambda_g differences, spread cap), the routes (drawn length, no overlap,
 // clearance), the EM surface and the fabrication pieces, and the input errors.
+#include "geometry/vaa_tag.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,7 @@
 
 #include "core/error.h"
 #include "core/units.h"
-#include "geometry/vaa_tag.h"
+#include "geometry/solid.h"
 #include "support/near.h"
 
 using namespace tagforge;
@@ -246,8 +248,8 @@ TEST(VaaTag, HawkeyePatchDefaultsAndInsetRules) {
   EXPECT_NEAR_REL(d.length, 3.067e-3, 1e-3);
   const double ms = insetDepthMatinSayeed(3.55, d.length);
   const double c2 = insetDepthCos2(24.125e9, d.width, d.length, 50.0);
-  std::printf("patch W %.4f mm L %.4f mm; inset: matin_sayeed %.4f mm, cos2 %.4f mm\n", d.width * 1e3,
-              d.length * 1e3, ms * 1e3, c2 * 1e3);
+  std::printf("patch W %.4f mm L %.4f mm; inset: matin_sayeed %.4f mm, cos2 %.4f mm\n", d.width * 1e3, d.length * 1e3,
+              ms * 1e3, c2 * 1e3);
   EXPECT_NEAR_REL(q.inset_depth, ms, 1e-15);
   EXPECT_GT(ms, 0.0);
   EXPECT_LT(ms, 0.5 * d.length);
@@ -419,7 +421,26 @@ TEST(VaaTag, MeshAreasNormalsAndGround) {
   const Eigen::AlignedBox3d box = mesh.bbox();
   EXPECT_NEAR(box.min().x(), lay.board_lo.x(), 1e-15);
   EXPECT_NEAR(box.max().y(), lay.board_hi.y(), 1e-15);
-  // Lines are welded to their patches at the feed: the feed vertices are shared.
+  // Lines are welded to their patches at the feed: both corners of the feed edge are single
+  // vertices used by the line and by the patch.
+  for (size_t k = 0; k < lay.pairs.size(); ++k) {
+    const VaaPair& q = lay.pairs[k];
+    for (const auto& [i, j] : {std::pair{q.i0, q.j0}, std::pair{q.i1, q.j1}})
+      for (double side : {-0.5, 0.5}) {
+        const Vec2 f = lay.feedPoint(i, j) + Vec2(side * p.line_width, 0.0);
+        std::set<uint32_t> ids;
+        std::set<std::string> parts;
+        for (size_t t = 0; t < mesh.numTriangles(); ++t)
+          for (int c = 0; c < 3; ++c)
+            if ((mesh.corner(t, c) - Vec3(f.x(), f.y(), 0.0)).norm() < 1e-12) {
+              ids.insert(mesh.triangles[t][c]);
+              parts.insert(mesh.partOf(t));
+            }
+        EXPECT_EQ(ids.size(), 1u) << "line/" << k;
+        EXPECT_EQ(parts.size(), 2u) << "line/" << k;
+        EXPECT_TRUE(parts.count("line/" + std::to_string(k)) && parts.count(patchName(i, j))) << "line/" << k;
+      }
+  }
   const EdgeReport r = mesh.edgeReport();
   EXPECT_EQ(r.nonManifold, 0u);
   EXPECT_EQ(r.misoriented, 0u);
@@ -434,18 +455,45 @@ TEST(VaaTag, PiecesAreClosedBoxesWithMaterials) {
   EXPECT_EQ(pieces[0].density, 1790.0);
   const Vec2 board = lay.board_hi - lay.board_lo;
   EXPECT_NEAR_REL(pieces[0].mesh.signedVolume(), board.x() * board.y() * lay.params.substrate_thickness, 1e-12);
-  double copperVolume = 0.0;
+  std::map<std::string, double> volume;
   for (const auto& piece : pieces) {
     EXPECT_TRUE(piece.mesh.isClosed()) << piece.mesh.partNames[0];
     EXPECT_GT(piece.mesh.signedVolume(), 0.0) << piece.mesh.partNames[0];
     if (piece.material == "copper") {
       EXPECT_EQ(piece.density, 8960.0);
-      if (piece.mesh.partNames[0] != "ground") copperVolume += piece.mesh.signedVolume();
     }
+    volume[piece.mesh.partNames[0]] += piece.mesh.signedVolume();
   }
-  // Top copper = (patch areas + line areas) * copper thickness: the boxes tile without overlap.
+  // Patch boxes tile the patch; line boxes cover the strip, plus one w x w overlap per bend and
+  // the overlap into both patches.
   const Mesh mesh = makeVaaTag(in);
-  EXPECT_NEAR_REL(copperVolume, (mesh.area() - partArea(mesh, "ground")) * lay.params.copper_thickness, 1e-9);
+  const double t = lay.params.copper_thickness, w = lay.params.line_width;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR_REL(volume[patchName(i, j)], partArea(mesh, patchName(i, j)) * t, 1e-9);
+  for (size_t k = 0; k < lay.lines.size(); ++k) {
+    const double bends = static_cast<double>(lay.lines[k].centreline.size() - 2);
+    EXPECT_NEAR_REL(volume["line/" + std::to_string(k)],
+                    (lay.pairs[k].line_length + bends * w + 2.0 * vaaPieceFeedOverlap(lay.params)) * w * t, 1e-9);
+  }
+}
+
+// The CGAL union of the pieces is a valid solid whose copper volume is the copper area times
+// the thickness (no edge-only contacts between pieces, which CGAL refuses).
+TEST(VaaTag, FabricationSolidUnionIsClosed) {
+  const VaaTagParams in = hawkeyeExample();
+  const VaaLayout lay = vaaLayout(in);
+  const Solid solid = unionPieces(vaaPieces(in, FabricationParams{}));
+  EXPECT_TRUE(solid.report.closed);
+  EXPECT_TRUE(solid.report.manifold);
+  EXPECT_FALSE(solid.report.self_intersecting);
+  const Mesh mesh = makeVaaTag(in);
+  const double t = lay.params.copper_thickness, h = lay.params.substrate_thickness;
+  const double board = partArea(mesh, "ground");
+  std::map<std::string, double> vol;
+  for (const auto& mv : solid.report.materials) vol[mv.material] = mv.volume_m3;
+  EXPECT_NEAR_REL(vol["RO4003C"], board * h, 1e-9);
+  EXPECT_NEAR_REL(vol["copper"], board * t + (mesh.area() - board) * t, 1e-9);
+  EXPECT_NEAR_REL(solid.report.volume_m3, board * (h + t) + (mesh.area() - board) * t, 1e-9);
 }
 
 TEST(VaaTag, DefaultsWorkWithoutASpec) {
@@ -455,10 +503,9 @@ TEST(VaaTag, DefaultsWorkWithoutASpec) {
   EXPECT_NEAR_REL(lay.params.pitch_x, 0.5 * kSpeedOfLight / 24.125e9, 1e-12);
   // pitch_y: the 4 traces of a row need more than lambda0/2 (see docs).
   EXPECT_GT(lay.params.pitch_y, 0.5 * kSpeedOfLight / 24.125e9);
-  EXPECT_NEAR_REL(lay.params.pitch_y,
-                  lay.params.patch_length + 4 * (lay.params.line_width + lay.params.line_spacing) +
-                      lay.params.line_spacing,
-                  1e-12);
+  EXPECT_NEAR_REL(
+      lay.params.pitch_y,
+      lay.params.patch_length + 4 * (lay.params.line_width + lay.params.line_spacing) + lay.params.line_spacing, 1e-12);
   // Keys with units and a pitch array.
   const VaaTagParams q = parseText(R"({"type": "vaa_tag", "frequency": "24.125 GHz", "n": 2, "m": 2,
       "pitch": ["7 mm", "9 mm"], "line_width": "1.1 mm", "line_spacing": "0.3 mm", "margin": "2 mm",

@@ -1,0 +1,148 @@
+// tagforge rcs INPUT --freq 79GHz[,...] --theta 0:90:1 --phi 0 [--pol VV,HH,VH,HV] [--method sbr|po]
+//   [--rays-per-lambda 10] [--max-bounces 10] [--bistatic-theta T --bistatic-phi P] [--units mm]
+//   -o map.csv [--json]
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "cli/commands.h"
+#include "cli/input.h"
+#include "cli/json_out.h"
+#include "core/log.h"
+#include "core/sha256.h"
+#include "em/po_solver.h"
+#include "em/sbr.h"
+#include "em/sweep.h"
+#include "tagforge/version.h"
+
+namespace tagforge::cli {
+
+using namespace tagforge::em;
+
+namespace {
+std::vector<double> listFlag(const std::string& flag, const std::string& value, Quantity q) {
+  try {
+    return parseValueList(value, q);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(flag, "", e.what());
+  }
+}
+}  // namespace
+
+Action registerRcs(CLI::App& app) {
+  struct Opts {
+    std::string input, output, freq, theta, phi = "0", pol = "VV,HH,VH,HV", method = "sbr", units = "m";
+    std::string bistaticTheta, bistaticPhi;
+    double raysPerLambda = 10.0;
+    int maxBounces = 10;
+    bool json = false;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand("rcs", "Monostatic or bistatic RCS map of a spec or mesh (SBR or PO) into CSV + JSON sidecar");
+  cmd->add_option("INPUT", o->input, "Tag spec (.json) or any mesh file assimp reads")->required();
+  cmd->add_option("-o,--output", o->output, "Output map NAME.csv (sidecar NAME.json beside it)")->required();
+  cmd->add_option("--freq", o->freq, "Frequencies: 79GHz, 77GHz,79GHz or 76GHz:81GHz:0.5GHz")->required();
+  cmd->add_option("--theta", o->theta, "Theta grid in degrees: 45 or 0:90:1 (start:stop:step)")->required();
+  cmd->add_option("--phi", o->phi, "Phi grid in degrees (default 0)");
+  cmd->add_option("--pol", o->pol, "Polarizations (receive, transmit): VV,HH,VH,HV");
+  cmd->add_option("--method", o->method, "sbr (multi-bounce, default) or po (single bounce)")
+      ->check(CLI::IsMember({"sbr", "po"}));
+  cmd->add_option("--rays-per-lambda", o->raysPerLambda, "SBR ray density at the highest frequency (default 10)")
+      ->check(CLI::Range(1.0, 100.0));
+  cmd->add_option("--max-bounces", o->maxBounces, "SBR bounce limit (default 10)")->check(CLI::Range(1, 50));
+  cmd->add_option("--bistatic-theta", o->bistaticTheta, "Receiver theta in degrees (bistatic)");
+  cmd->add_option("--bistatic-phi", o->bistaticPhi, "Receiver phi in degrees (bistatic)");
+  CLI::Option* unitsOpt = cmd->add_option("--units", o->units, "Length unit of an input mesh file: mm, cm, m, in (default m)");
+  cmd->add_flag("--json", o->json, "Print the samples and a summary as one JSON object on stdout");
+  return [o, unitsOpt]() {
+    const auto freqs = listFlag("--freq", o->freq, Quantity::Frequency);
+    for (double f : freqs)
+      if (!(f > 0)) throw InputError("--freq", "", "frequencies must be > 0");
+    SweepSpec spec;
+    spec.freqs_hz = freqs;
+    spec.theta = listFlag("--theta", o->theta, Quantity::Angle);
+    spec.phi = listFlag("--phi", o->phi, Quantity::Angle);
+    for (double t : spec.theta)
+      if (t < 0 || t > kPi + 1e-12) throw InputError("--theta", "", "theta must lie in [0, 180] deg");
+    spec.pols.clear();
+    size_t start = 0;
+    for (size_t i = 0; i <= o->pol.size(); ++i)
+      if (i == o->pol.size() || o->pol[i] == ',') {
+        try {
+          spec.pols.push_back(parsePol(o->pol.substr(start, i - start)));
+        } catch (const std::invalid_argument& e) {
+          throw InputError("--pol", "", e.what());
+        }
+        start = i + 1;
+      }
+    if (o->bistaticTheta.empty() != o->bistaticPhi.empty())
+      throw InputError("--bistatic-theta", "", "give both --bistatic-theta and --bistatic-phi, or neither");
+    if (!o->bistaticTheta.empty()) {
+      const auto t = listFlag("--bistatic-theta", o->bistaticTheta, Quantity::Angle);
+      const auto p = listFlag("--bistatic-phi", o->bistaticPhi, Quantity::Angle);
+      if (t.size() != 1 || p.size() != 1) throw InputError("--bistatic-theta", "", "one receiver direction");
+      spec.observer = Direction{t[0], p[0]};
+    }
+    if (o->output.size() < 5 || o->output.substr(o->output.size() - 4) != ".csv")
+      throw InputError(o->output, "", "the map must be written to a .csv file");
+    {
+      namespace fs = std::filesystem;
+      std::error_code ec;
+      for (const std::string& out : {o->output, sidecarPath(o->output)})
+        if (fs::exists(out) && fs::equivalent(out, o->input, ec))
+          throw InputError(o->output, "", "the map (or its sidecar " + sidecarPath(o->output) + ") would overwrite the input " + o->input);
+    }
+    const double scale = unitsFlag("--units", defaultUnitsFor(o->input, o->units, unitsOpt->count() > 0));
+    Input in = loadInput(o->input, scale);
+    const double fmax = *std::max_element(freqs.begin(), freqs.end());
+    std::unique_ptr<Solver> solver;
+    if (o->method == "po") {
+      solver = std::make_unique<PoSolver>(in.surface, PoOptions{299792458.0 / fmax / 4, 0});
+    } else {
+      solver = std::make_unique<SbrSolver>(in.surface, SbrOptions{o->raysPerLambda, o->maxBounces, 0});
+    }
+    const bool tty = ::isatty(2) && log::level() <= log::Level::Info;
+    auto progress = [tty](size_t done, size_t total) {
+      if (!tty) return;
+      const int width = 40, filled = static_cast<int>(width * done / std::max<size_t>(total, 1));
+      std::fprintf(stderr, "\r  [%s%s] %zu/%zu directions", std::string(filled, '#').c_str(),
+                   std::string(width - filled, ' ').c_str(), done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+    SweepResult r = runSweep(*solver, spec, progress);
+    RcsMapMeta& m = r.map.meta;
+    m.tool_version = kVersion;
+    m.input = o->input;
+    m.input_sha256 = sha256FileHex(o->input);
+    m.rays_per_lambda = o->method == "sbr" ? o->raysPerLambda : 0.0;
+    m.max_bounces = o->method == "sbr" ? o->maxBounces : 1;
+    m.extra = {{"rays", r.stats.rays}, {"ray_bounces", r.stats.ray_bounces}, {"occlusion_rays", r.stats.occlusion_rays},
+               {"triangles", in.surface.numTriangles()}, {"directions", r.directions}};
+    writeRcsMap(r.map, o->output);
+    log::info("rcs: " + std::to_string(r.directions) + " directions, " + std::to_string(r.stats.rays) +
+              (o->method == "sbr" ? " rays traced" : " facets integrated") + ", " + std::to_string(r.seconds) +
+              " s -> " + o->output);
+    if (o->json) {
+      Json samples = Json::array();
+      for (size_t fi = 0; fi < m.frequencies_hz.size(); ++fi)
+        for (size_t ti = 0; ti < m.theta_deg.size(); ++ti)
+          for (size_t pi = 0; pi < m.phi_deg.size(); ++pi)
+            for (size_t k = 0; k < m.pols.size(); ++k) {
+              const Complex s = r.map.at(fi, ti, pi, k);
+              const double sig = std::norm(s);
+              samples.push_back({{"freq_hz", m.frequencies_hz[fi]}, {"theta_deg", m.theta_deg[ti]},
+                                 {"phi_deg", m.phi_deg[pi]}, {"pol", polName(m.pols[k])}, {"rcs_m2", sig},
+                                 {"rcs_dbsm", sig > 0 ? 10 * std::log10(sig) : -300.0}, {"s_re", s.real()},
+                                 {"s_im", s.imag()}});
+            }
+      printJson({{"samples", samples}, {"directions", r.directions}, {"rays", r.stats.rays},
+                 {"seconds", r.seconds}, {"method", m.method}, {"output", o->output}});
+    }
+    return 0;
+  };
+}
+
+}  // namespace tagforge::cli

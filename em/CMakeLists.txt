@@ -1,0 +1,11 @@
+add_library(tagforge_em
+  types.cpp
+  po.cpp
+  rcs_map.cpp
+  embree_scene.cpp
+  sbr.cpp
+  po_solver.cpp
+  sweep.cpp)
+add_library(tagforge::em ALIAS tagforge_em)
+target_link_libraries(tagforge_em PUBLIC tagforge::geometry tagforge::core Eigen3::Eigen
+  PRIVATE tagforge::warnings embree OpenMP::OpenMP_CXX)
