@@ -11,4 +11,7 @@ $tf mesh examples/millisign_8bit.json -o out/millisign_8bit.stl
 $tf mesh examples/millisign_8bit.json --solid --units mm -o out/millisign_8bit_solid_mm.stl
 $tf mesh examples/millisign_8bit.json -o out/millisign_8bit.glb
 $tf info examples/millisign_8bit.json --solid
-echo "outputs in out/: EM surface (metres) millisign_8bit.stl/.glb, fabrication solid (mm) millisign_8bit_solid_mm.stl" >&2
+# Elevation cut of the tag's monostatic RCS at 79 GHz (SBR, 10 rays per wavelength).
+$tf rcs examples/millisign_8bit.json --freq 79GHz --theta 0:90:1 --phi 0 --pol VV,HH -o out/millisign_8bit_rcs_phi0.csv
+echo "outputs in out/: EM surface (metres) millisign_8bit.stl/.glb, fabrication solid (mm) millisign_8bit_solid_mm.stl," \
+     "RCS map millisign_8bit_rcs_phi0.csv (+ .json sidecar)" >&2

@@ -261,3 +261,25 @@ TEST_F(Cli, RcsBadFlagsExit2WithoutOutput) {
   EXPECT_NE(r.err.find("would overwrite the input"), std::string::npos) << r.err;
   EXPECT_EQ(slurp(in).substr(0, 9), "{\"type\": ");
 }
+
+TEST_F(Cli, BadSelfIntersectingMeshForSolid) {
+  // Two unit cubes overlapping by half, written as one mesh: closed, but not a valid solid.
+  std::string obj;
+  for (double o : {0.0, 0.5})
+    for (int k = 0; k < 8; ++k)
+      obj += "v " + std::to_string(o + (k & 1)) + " " + std::to_string(o + ((k >> 1) & 1)) + " " +
+             std::to_string(o + ((k >> 2) & 1)) + "\n";
+  const int faces[12][3] = {{1, 3, 2}, {2, 3, 4}, {5, 6, 7}, {6, 8, 7}, {1, 2, 5}, {2, 6, 5},
+                            {2, 4, 6}, {4, 8, 6}, {4, 3, 8}, {3, 7, 8}, {3, 1, 7}, {1, 5, 7}};
+  for (int b = 0; b < 2; ++b)
+    for (const auto& f : faces)
+      obj += "f " + std::to_string(f[0] + 8 * b) + " " + std::to_string(f[1] + 8 * b) + " " + std::to_string(f[2] + 8 * b) + "\n";
+  const fs::path in = write("two.obj", obj);
+  const RunResult info = run("info " + in.string() + " --json");
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_EQ(Json::parse(info.out)["closed"], true);
+  const RunResult r = run("mesh " + in.string() + " --solid -o " + (dir_ / "out.stl").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("error: " + in.string() + ": mesh intersects itself"), std::string::npos) << r.err;
+  EXPECT_EQ(outputs({"two.obj"}), std::vector<std::string>{});
+}

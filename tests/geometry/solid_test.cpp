@@ -505,11 +505,7 @@ TEST(SolidCheck, ClosedSelfIntersectionVolumeAndSide) {
   EXPECT_EQ(side, (std::vector<int>{1, -1, 0, 0}));
 }
 
-}  // namespace
-}  // namespace tagforge::geometry
-
-namespace tagforge::geometry {
-namespace {
+// ---------------------------------------------------------------- generators' pieces
 
 // MilliSign tag (bits 11000101, 8 rows of 23/23/69.1 mm CRs, 75 mm bit pitch, 36 mm row pitch).
 CrArrayParams milliSign(double tiltRad = 0.0, TrihedralFaces faces = TrihedralFaces::Triangular) {
