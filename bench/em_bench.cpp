@@ -6,6 +6,7 @@
 #include "em/embree_scene.h"
 #include "em/po.h"
 #include "em/sbr.h"
+#include "bench/fixtures.h"
 #include "geometry/generators.h"
 
 using namespace tagforge;
@@ -13,18 +14,8 @@ using namespace tagforge::em;
 using namespace tagforge::geometry;
 
 namespace {
-CrArrayParams millisign() {
-  CrArrayParams p;
-  p.bits = "11000101";
-  p.d_x = 75e-3;
-  p.n_y = 8;
-  p.p_y = 36e-3;
-  p.a1 = p.a2 = 23e-3;
-  p.a3 = 69.1e-3;
-  return p;
-}
 const Mesh& millisignMesh() {
-  static const Mesh m = makeCrArrayTag(millisign());
+  static const Mesh m = makeCrArrayTag(tagforge::bench::millisignParams());
   return m;
 }
 const Direction kLook{45.0 * 3.14159265358979323846 / 180.0, 0.0};

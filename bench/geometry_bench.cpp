@@ -2,27 +2,15 @@
 // fabrication solid (pieces/s). Ratios, not absolute times, are what to compare across runs.
 #include <benchmark/benchmark.h>
 
+#include "bench/fixtures.h"
 #include "geometry/generators.h"
 #include "geometry/solid.h"
 #include "geometry/spec.h"
 
 using namespace tagforge::geometry;
 
-namespace {
-CrArrayParams millisign() {
-  CrArrayParams p;
-  p.bits = "11000101";
-  p.d_x = 75e-3;
-  p.n_y = 8;
-  p.p_y = 36e-3;
-  p.a1 = p.a2 = 23e-3;
-  p.a3 = 69.1e-3;
-  return p;
-}
-}  // namespace
-
 static void BM_CrArrayTagSurface(benchmark::State& state) {
-  const CrArrayParams p = millisign();
+  const CrArrayParams p = tagforge::bench::millisignParams();
   size_t tris = 0;
   for (auto _ : state) {
     Mesh m = makeCrArrayTag(p);
@@ -46,7 +34,7 @@ static void BM_Icosphere(benchmark::State& state) {
 BENCHMARK(BM_Icosphere)->Arg(3)->Arg(5)->Unit(benchmark::kMillisecond);
 
 static void BM_SubdivideTagSurface(benchmark::State& state) {
-  const Mesh m = makeCrArrayTag(millisign());
+  const Mesh m = makeCrArrayTag(tagforge::bench::millisignParams());
   const double maxEdge = 3.8e-3 / 2;  // lambda/2 at 79 GHz
   size_t tris = 0;
   for (auto _ : state) {
@@ -71,7 +59,7 @@ static void BM_TrihedralSolidUnion(benchmark::State& state) {
 BENCHMARK(BM_TrihedralSolidUnion)->Unit(benchmark::kMillisecond);
 
 static void BM_MilliSignSolid(benchmark::State& state) {
-  const auto pieces = crArrayPieces(millisign(), FabricationParams{});
+  const auto pieces = crArrayPieces(tagforge::bench::millisignParams(), FabricationParams{});
   size_t n = 0;
   for (auto _ : state) {
     Solid s = unionPieces(pieces);

@@ -33,6 +33,21 @@ RTCDevice device() {
 
 constexpr size_t kChunk = 256;  // rays per stream call (stack buffers)
 
+void fillRay(RTCRay& r, const RayQuery& q, unsigned id) {
+  r.org_x = q.org.x();
+  r.org_y = q.org.y();
+  r.org_z = q.org.z();
+  r.tnear = q.tnear;
+  r.dir_x = q.dir.x();
+  r.dir_y = q.dir.y();
+  r.dir_z = q.dir.z();
+  r.time = 0.0f;
+  r.tfar = q.tfar;
+  r.mask = 0xffffffffu;
+  r.id = id;
+  r.flags = 0;
+}
+
 }  // namespace
 
 struct EmbreeScene::Impl {
@@ -78,20 +93,8 @@ void EmbreeScene::intersect(const RayQuery* rays, RayResult* hits, size_t n, boo
   for (size_t base = 0; base < n; base += kChunk) {
     const size_t m = std::min(kChunk, n - base);
     for (size_t i = 0; i < m; ++i) {
-      const RayQuery& q = rays[base + i];
       RTCRayHit& rh = buf[i];
-      rh.ray.org_x = q.org.x();
-      rh.ray.org_y = q.org.y();
-      rh.ray.org_z = q.org.z();
-      rh.ray.tnear = q.tnear;
-      rh.ray.dir_x = q.dir.x();
-      rh.ray.dir_y = q.dir.y();
-      rh.ray.dir_z = q.dir.z();
-      rh.ray.time = 0.0f;
-      rh.ray.tfar = q.tfar;
-      rh.ray.mask = 0xffffffffu;
-      rh.ray.id = static_cast<unsigned>(i);
-      rh.ray.flags = 0;
+      fillRay(rh.ray, rays[base + i], static_cast<unsigned>(i));
       rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
       rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -118,20 +121,7 @@ void EmbreeScene::occluded(const RayQuery* rays, uint8_t* out, size_t n, bool co
   for (size_t base = 0; base < n; base += kChunk) {
     const size_t m = std::min(kChunk, n - base);
     for (size_t i = 0; i < m; ++i) {
-      const RayQuery& q = rays[base + i];
-      RTCRay& r = buf[i];
-      r.org_x = q.org.x();
-      r.org_y = q.org.y();
-      r.org_z = q.org.z();
-      r.tnear = q.tnear;
-      r.dir_x = q.dir.x();
-      r.dir_y = q.dir.y();
-      r.dir_z = q.dir.z();
-      r.time = 0.0f;
-      r.tfar = q.tfar;
-      r.mask = 0xffffffffu;
-      r.id = static_cast<unsigned>(i);
-      r.flags = 0;
+      fillRay(buf[i], rays[base + i], static_cast<unsigned>(i));
     }
     rtcOccluded1M(impl_->scene, &ctx, buf, static_cast<unsigned>(m), sizeof(RTCRay));
     // Embree marks an occluded ray by setting tfar to -inf.

@@ -27,8 +27,7 @@ std::vector<Amplitudes> PoSolver::solve(const Direction& radar, const std::optio
   const bool bistatic = observer.has_value();
   const size_t nf = freqs.size(), nt = facets_.numTriangles();
   const size_t nChunks = (nt + kChunkFacets - 1) / kChunkFacets;
-  std::vector<std::vector<Amplitudes>> partial(nChunks, std::vector<Amplitudes>(nf));
-  std::vector<SolveStats> chunkStats(nChunks);
+  ChunkResults chunks(nChunks, nf);
   const int threads = options_.threads > 0 ? options_.threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (size_t c = 0; c < nChunks; ++c) {
@@ -78,17 +77,10 @@ std::vector<Amplitudes> PoSolver::solve(const Direction& radar, const std::optio
         acc[Pol::HV] += poFacetAmplitude(a, b, cc, n, k, kInc, eV, sHat, pH);
       }
     }
-    partial[c] = local;
-    chunkStats[c] = st;
+    chunks.amplitudes[c] = local;
+    chunks.stats[c] = st;
   }
-  std::vector<Amplitudes> out(nf);
-  SolveStats total;
-  for (size_t c = 0; c < nChunks; ++c) {
-    for (size_t f = 0; f < nf; ++f) out[f] += partial[c][f];
-    total += chunkStats[c];
-  }
-  if (stats) *stats += total;
-  return out;
+  return chunks.reduce(stats);
 }
 
 }  // namespace tagforge::em

@@ -143,8 +143,7 @@ std::vector<Amplitudes> SbrSolver::solve(const Direction& radar, const std::opti
 
   const size_t nRays = g.cells.size();
   const size_t nChunks = (nRays + kChunkRays - 1) / kChunkRays;
-  std::vector<std::vector<Amplitudes>> partial(nChunks, std::vector<Amplitudes>(nf));
-  std::vector<SolveStats> chunkStats(nChunks);
+  ChunkResults chunks(nChunks, nf);
 
   const int threads = options_.threads > 0 ? options_.threads : omp_get_max_threads();
   auto accumulate = [&](std::vector<Amplitudes>& acc, const Contribution& k) {
@@ -351,18 +350,11 @@ std::vector<Amplitudes> SbrSolver::solve(const Direction& radar, const std::opti
         }
         std::swap(active, next);
       }
-      partial[c] = acc;
-      chunkStats[c] = st;
+      chunks.amplitudes[c] = acc;
+      chunks.stats[c] = st;
     }
   }
-  std::vector<Amplitudes> out(nf);
-  SolveStats total;
-  for (size_t c = 0; c < nChunks; ++c) {
-    for (size_t f = 0; f < nf; ++f) out[f] += partial[c][f];
-    total += chunkStats[c];
-  }
-  if (stats) *stats += total;
-  return out;
+  return chunks.reduce(stats);
 }
 
 }  // namespace tagforge::em

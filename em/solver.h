@@ -25,6 +25,24 @@ struct SolveStats {
   }
 };
 
+// Per-chunk partial results of one solve(), summed in chunk order: the fixed order is what makes
+// results bit-identical for any thread count.
+struct ChunkResults {
+  std::vector<std::vector<Amplitudes>> amplitudes;  // [chunk][frequency]
+  std::vector<SolveStats> stats;                    // [chunk]
+  ChunkResults(size_t chunks, size_t freqs) : amplitudes(chunks, std::vector<Amplitudes>(freqs)), stats(chunks) {}
+  std::vector<Amplitudes> reduce(SolveStats* total) const {
+    std::vector<Amplitudes> out(amplitudes.empty() ? 0 : amplitudes[0].size());
+    SolveStats sum;
+    for (size_t c = 0; c < amplitudes.size(); ++c) {
+      for (size_t f = 0; f < out.size(); ++f) out[f] += amplitudes[c][f];
+      sum += stats[c];
+    }
+    if (total) *total += sum;
+    return out;
+  }
+};
+
 class Solver {
  public:
   virtual ~Solver() = default;

@@ -5,6 +5,7 @@
 
 #include "em/analytic.h"
 #include "em/sbr.h"
+#include "em/sweep.h"
 #include "geometry/generators.h"
 #include "support/near.h"
 
@@ -144,4 +145,24 @@ TEST(Sbr, DeterministicForAnyThreadCount) {
       EXPECT_EQ(r1[f][p], r2[f][p]);
       EXPECT_EQ(r1[f][p], r3[f][p]);
     }
+}
+
+TEST(Sweep, MapIdenticalForAnyThreadCountAndRun) {
+  const double a = 6 * kLambda;
+  SbrSolver s(makeTrihedral({a, a, 2 * a, TrihedralFaces::Triangular}), {});
+  SweepSpec sw;
+  sw.freqs_hz = {kFreq, 1.05 * kFreq};
+  for (int t = 0; t <= 80; t += 10) sw.theta.push_back(degToRad(t));
+  sw.phi = {degToRad(0), degToRad(30), degToRad(60)};
+  sw.threads = 1;
+  const SweepResult one = runSweep(s, sw);
+  sw.threads = 2;
+  const SweepResult two = runSweep(s, sw);
+  const SweepResult again = runSweep(s, sw);
+  ASSERT_EQ(one.map.s.size(), two.map.s.size());
+  for (size_t i = 0; i < one.map.s.size(); ++i) {
+    ASSERT_EQ(one.map.s[i], two.map.s[i]) << "sample " << i;
+    ASSERT_EQ(two.map.s[i], again.map.s[i]) << "sample " << i;
+  }
+  EXPECT_EQ(one.stats.rays, two.stats.rays);
 }
