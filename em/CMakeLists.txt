@@ -5,7 +5,8 @@ add_library(tagforge_em
   embree_scene.cpp
   sbr.cpp
   po_solver.cpp
-  sweep.cpp)
+  sweep.cpp
+  vaa_model.cpp)
 add_library(tagforge::em ALIAS tagforge_em)
 target_link_libraries(tagforge_em PUBLIC tagforge::geometry tagforge::core Eigen3::Eigen
   PRIVATE tagforge::warnings embree OpenMP::OpenMP_CXX)

@@ -79,9 +79,14 @@ SbrSolver::Grid SbrSolver::launchGrid(const Direction& radar, double maxFreq_hz)
   // Coverage: a cell is launched when its centre lies within one cell diagonal of a projected
   // triangle. On tags most of the bounding rectangle of the projection is empty (a rotated
   // rectangle fills half of its bounding box), and those rays would only miss.
-  std::vector<uint8_t> mask(static_cast<size_t>(g.nu) * static_cast<size_t>(g.nv), 0);
   const double margin = std::sqrt(su * su + sv * sv);
   const double uc = umin + 0.5 * su, vc = vmin + 0.5 * sv;  // centre of cell (0, 0)
+  struct Raster {
+    int i0, i1, j0, j1;
+    bool degenerate;
+    double en[3][3];  // edge lines: n_u, n_v, c with n . p + c <= 0 inside
+  };
+  std::vector<Raster> tris(mesh_.numTriangles());
   for (size_t t = 0; t < mesh_.numTriangles(); ++t) {
     double pu[3], pv[3];
     for (int k = 0; k < 3; ++k) {
@@ -89,38 +94,59 @@ SbrSolver::Grid SbrSolver::launchGrid(const Direction& radar, double maxFreq_hz)
       pu[k] = q.dot(u);
       pv[k] = q.dot(v);
     }
+    Raster& R = tris[t];
     const double area2 = (pu[1] - pu[0]) * (pv[2] - pv[0]) - (pu[2] - pu[0]) * (pv[1] - pv[0]);
     const double orient = area2 >= 0 ? 1.0 : -1.0;
-    // Edge lines with unit normals; edge-on triangles (area ~ 0) keep their segment's band.
-    double en[3][3];
-    const bool degenerate = std::abs(area2) <= 1e-12 * su * sv;
+    // Edge-on triangles (area ~ 0) keep their bounding box plus the margin.
+    R.degenerate = std::abs(area2) <= 1e-12 * su * sv;
     for (int k = 0; k < 3; ++k) {
       const int l = (k + 1) % 3;
       const double du = pu[l] - pu[k], dv = pv[l] - pv[k], len = std::hypot(du, dv);
-      if (len == 0) { en[k][0] = en[k][1] = 0; en[k][2] = 1; continue; }
-      en[k][0] = orient * dv / len;  // inward-or-outward normal; inside where n.(p - p_k) <= 0
-      en[k][1] = -orient * du / len;
-      en[k][2] = -(en[k][0] * pu[k] + en[k][1] * pv[k]);
+      if (len == 0) {
+        R.en[k][0] = R.en[k][1] = 0;
+        R.en[k][2] = -1;
+        continue;
+      }
+      R.en[k][0] = orient * dv / len;  // outward normal of a counter-clockwise edge
+      R.en[k][1] = -orient * du / len;
+      R.en[k][2] = -(R.en[k][0] * pu[k] + R.en[k][1] * pv[k]);
     }
-    const int i0 = std::max(0, static_cast<int>(std::floor((std::min({pu[0], pu[1], pu[2]}) - margin - uc) / su)));
-    const int i1 = std::min(g.nu - 1, static_cast<int>(std::ceil((std::max({pu[0], pu[1], pu[2]}) + margin - uc) / su)));
-    const int j0 = std::max(0, static_cast<int>(std::floor((std::min({pv[0], pv[1], pv[2]}) - margin - vc) / sv)));
-    const int j1 = std::min(g.nv - 1, static_cast<int>(std::ceil((std::max({pv[0], pv[1], pv[2]}) + margin - vc) / sv)));
-    for (int j = j0; j <= j1; ++j) {
-      const double pvj = vc + j * sv;
-      uint8_t* row = mask.data() + static_cast<size_t>(j) * static_cast<size_t>(g.nu);
-      for (int i = i0; i <= i1; ++i) {
-        if (row[i]) continue;
-        const double pui = uc + i * su;
-        bool inside = true;
-        if (!degenerate)
-          for (int k = 0; k < 3 && inside; ++k) inside = en[k][0] * pui + en[k][1] * pvj + en[k][2] <= margin;
-        if (inside) row[i] = 1;  // degenerate triangles: their bounding box (plus margin)
+    R.i0 = std::max(0, static_cast<int>(std::floor((std::min({pu[0], pu[1], pu[2]}) - margin - uc) / su)));
+    R.i1 = std::min(g.nu - 1, static_cast<int>(std::ceil((std::max({pu[0], pu[1], pu[2]}) + margin - uc) / su)));
+    R.j0 = std::max(0, static_cast<int>(std::floor((std::min({pv[0], pv[1], pv[2]}) - margin - vc) / sv)));
+    R.j1 = std::min(g.nv - 1, static_cast<int>(std::ceil((std::max({pv[0], pv[1], pv[2]}) + margin - vc) / sv)));
+  }
+  // Rows in bands, one band per task; cells are collected per band and joined in band order,
+  // so the list (and the ray order) does not depend on the thread count.
+  const int bands = std::min(g.nv, 64);
+  std::vector<std::vector<uint32_t>> bandCells(bands);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int b = 0; b < bands; ++b) {
+    const int jb0 = static_cast<int>(static_cast<int64_t>(g.nv) * b / bands);
+    const int jb1 = static_cast<int>(static_cast<int64_t>(g.nv) * (b + 1) / bands);
+    std::vector<uint8_t> mask(static_cast<size_t>(jb1 - jb0) * static_cast<size_t>(g.nu), 0);
+    for (const Raster& R : tris) {
+      const int j0 = std::max(R.j0, jb0), j1 = std::min(R.j1, jb1 - 1);
+      for (int j = j0; j <= j1; ++j) {
+        const double pvj = vc + j * sv;
+        uint8_t* row = mask.data() + static_cast<size_t>(j - jb0) * static_cast<size_t>(g.nu);
+        for (int i = R.i0; i <= R.i1; ++i) {
+          if (row[i]) continue;
+          const double pui = uc + i * su;
+          bool inside = true;
+          if (!R.degenerate)
+            for (int k = 0; k < 3 && inside; ++k) inside = R.en[k][0] * pui + R.en[k][1] * pvj + R.en[k][2] <= margin;
+          if (inside) row[i] = 1;
+        }
       }
     }
+    for (size_t m = 0; m < mask.size(); ++m)
+      if (mask[m]) bandCells[b].push_back(static_cast<uint32_t>(static_cast<size_t>(jb0) * static_cast<size_t>(g.nu) + m));
   }
-  for (size_t id = 0; id < mask.size(); ++id)
-    if (mask[id]) g.cells.push_back(static_cast<uint32_t>(id));
+  size_t total = 0;
+  for (const auto& c : bandCells) total += c.size();
+  g.cells.reserve(total);
+  for (const auto& c : bandCells) g.cells.insert(g.cells.end(), c.begin(), c.end());
   g.dir = -r;
   return g;
 }

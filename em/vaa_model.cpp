@@ -1,0 +1,262 @@
+// Van Atta array antenna-mode model. Formulas and their sources: docs/em-vaa.md.
+#include "em/vaa_model.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace tagforge::em {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kC0 = 299792458.0;
+constexpr double kMu0 = 4e-7 * kPi;
+
+double sinc(double x) { return std::abs(x) < 1e-12 ? 1.0 : std::sin(x) / x; }
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("VaaOptions: " + what);
+}
+}  // namespace
+
+VaaSolver::VaaSolver(const geometry::VaaTagParams& params, VaaOptions options, const Solver* structural)
+    : layout_(geometry::vaaLayout(params)), options_(options), structural_(structural) {
+  require(options_.ground_taper >= 0 && options_.ground_taper <= 4, "ground_taper must be in [0, 4]");
+  require(options_.isotropic_gain > 0, "isotropic_gain must be > 0");
+  require(options_.element_efficiency > 0 && options_.element_efficiency <= 1, "element_efficiency must be in (0, 1]");
+  require(options_.conductivity > 0, "conductivity must be > 0");
+  require(options_.q_factor >= 0, "q_factor must be >= 0");
+  require(options_.modulator_state == 0 || options_.modulator_state == 1, "modulator_state must be 0 or 1");
+  require(options_.modulator_loss_db[0] >= 0 && options_.modulator_loss_db[1] >= 0, "modulator_loss_db must be >= 0");
+
+  const auto& p = layout_.params;
+  const int n = p.n, m = p.m;
+  pos_.resize(static_cast<size_t>(n * m));
+  partner_.assign(static_cast<size_t>(n * m), -1);
+  pairOf_.assign(static_cast<size_t>(n * m), 0);
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector2d c = layout_.elementCentre(i, j);
+      pos_[static_cast<size_t>(i + n * j)] = Vec3(c.x(), c.y(), 0.0);
+    }
+  for (size_t k = 0; k < layout_.pairs.size(); ++k) {
+    const auto& pr = layout_.pairs[k];
+    const int a = pr.i0 + n * pr.j0, b = pr.i1 + n * pr.j1;
+    partner_[static_cast<size_t>(a)] = b;
+    partner_[static_cast<size_t>(b)] = a;
+    pairOf_[static_cast<size_t>(a)] = k;
+    pairOf_[static_cast<size_t>(b)] = k;
+  }
+  for (int e : partner_)
+    if (e < 0) throw std::logic_error("VaaSolver: element without partner in the pair table");
+
+  // eps_eff at the design frequency from the (given or computed) guided wavelength, so that the
+  // whole-lambda_g line steps of the table are exactly in phase at the design frequency.
+  const double sq = kC0 / (p.frequency * p.lambda_g);
+  epsEff0_ = sq * sq;
+  epsCal_ = epsEff0_ / kjEpsEff(p.frequency);
+
+  slotSeparation_ =
+      p.patch_length +
+      2 * geometry::patchTransmissionLine(p.frequency, p.permittivity, p.substrate_thickness, p.patch_width).delta_l;
+  if (options_.q_factor > 0) {
+    q_ = options_.q_factor;
+  } else {
+    // Jackson & Alexopoulos (IEEE TAP 39(3), 1991) VSWR <= 2 bandwidth of a thin patch:
+    // BW = 3.77 (er - 1)/er^2 (W/L)(h/lambda0); for a parallel RLC, BW = (S - 1)/(Q sqrt(S)), S = 2.
+    const double er = p.permittivity;
+    const double lambda0 = kC0 / p.frequency;
+    const double bw = 3.77 * (er - 1) / (er * er) * (p.patch_width / p.patch_length) * (p.substrate_thickness / lambda0);
+    q_ = bw > 0 ? 1.0 / (std::sqrt(2.0) * bw) : 1e6;
+  }
+}
+
+// ---------------------------------------------------------------- element pattern
+
+double VaaSolver::patternFactor(const Direction& d, double k) const {
+  const double ct = std::cos(d.theta);
+  if (ct <= 0) return 0.0;
+  const auto& p = layout_.params;
+  const double st = std::sin(d.theta);
+  double f = std::pow(0.5 * (1 + ct), options_.ground_taper);
+  if (options_.pattern == VaaPattern::Cavity) {
+    const double le = slotSeparation_;
+    f *= sinc(0.5 * k * p.patch_width * st * std::cos(d.phi)) * std::cos(0.5 * k * le * st * std::sin(d.phi));
+  }
+  return f;
+}
+
+namespace {
+// Unit-free polarization vector (theta, phi components) of the element at d.
+std::array<double, 2> polVector(VaaPattern pat, const Direction& d) {
+  const double ct = std::cos(d.theta), sp = std::sin(d.phi), cp = std::cos(d.phi);
+  if (pat == VaaPattern::Cavity) return {sp, ct * cp};  // x-directed slot pair over ground: r x x_hat
+  // y_hat projected onto the transverse plane, normalised
+  const double a = ct * sp, b = cp, nrm = std::hypot(a, b);
+  return nrm > 0 ? std::array<double, 2>{a / nrm, b / nrm} : std::array<double, 2>{0.0, 1.0};
+}
+}  // namespace
+
+double VaaSolver::elementDirectivity(double freq_hz) const {
+  {
+    std::lock_guard<std::mutex> lock(cacheMutex_);
+    auto it = directivityCache_.find(freq_hz);
+    if (it != directivityCache_.end()) return it->second;
+  }
+  // D0 = 4 pi |p(0)|^2 / int_{upper hemisphere} |p|^2 dOmega, midpoint rule (ground plane: no back lobe).
+  const double k = wavenumber(freq_hz);
+  const int nt = 120, np = 240;
+  double integral = 0.0;
+  for (int it = 0; it < nt; ++it) {
+    const double th = (it + 0.5) * (kPi / 2) / nt;
+    double ring = 0.0;
+    for (int ip = 0; ip < np; ++ip) {
+      const Direction d{th, (ip + 0.5) * 2 * kPi / np};
+      const double f = patternFactor(d, k);
+      const auto v = polVector(options_.pattern, d);
+      ring += f * f * (v[0] * v[0] + v[1] * v[1]);
+    }
+    integral += ring * std::sin(th);
+  }
+  integral *= (kPi / 2 / nt) * (2 * kPi / np);
+  const double f0 = patternFactor({0.0, 0.0}, k);
+  const double d0 = 4 * kPi * f0 * f0 / integral;
+  std::lock_guard<std::mutex> lock(cacheMutex_);
+  directivityCache_[freq_hz] = d0;
+  return d0;
+}
+
+double VaaSolver::elementBroadsideGain(double freq_hz) const {
+  double g = options_.element_efficiency *
+             (options_.pattern == VaaPattern::Isotropic ? options_.isotropic_gain : elementDirectivity(freq_hz));
+  if (options_.cap_cell_aperture) {
+    const double lambda = kC0 / freq_hz;
+    g = std::min(g, 4 * kPi * cellArea() / (lambda * lambda));
+  }
+  return g;
+}
+
+std::array<double, 2> VaaSolver::elementPattern(const Direction& d, double freq_hz) const {
+  const double k = wavenumber(freq_hz);
+  const double f0 = patternFactor({0.0, 0.0}, k);
+  const double amp = std::sqrt(elementBroadsideGain(freq_hz)) * patternFactor(d, k) / f0;
+  const auto v = polVector(options_.pattern, d);
+  return {amp * v[0], amp * v[1]};
+}
+
+double VaaSolver::elementGain(const Direction& d, double freq_hz) const {
+  const auto p = elementPattern(d, freq_hz);
+  return p[0] * p[0] + p[1] * p[1];
+}
+
+// ---------------------------------------------------------------- lines
+
+double VaaSolver::kjEpsEff(double freq_hz) const {
+  const auto& p = layout_.params;
+  const double er = p.permittivity, h = p.substrate_thickness, w = p.line_width;
+  const double e0 = geometry::microstripEpsEff(w, er, h);
+  const double u = w / h;
+  const double fn = freq_hz * 1e-9 * h * 1e3;  // GHz * mm
+  const double p1 = 0.27488 + (0.6315 + 0.525 / std::pow(1 + 0.0157 * fn, 20)) * u - 0.065683 * std::exp(-8.7513 * u);
+  const double p2 = 0.33622 * (1 - std::exp(-0.03442 * er));
+  const double p3 = 0.0363 * std::exp(-4.6 * u) * (1 - std::exp(-std::pow(fn / 38.7, 4.97)));
+  const double p4 = 1 + 2.751 * (1 - std::exp(-std::pow(er / 15.916, 8)));
+  const double pf = p1 * p2 * std::pow((0.1844 + p3 * p4) * fn, 1.5763);
+  return er - (er - e0) / (1 + pf);
+}
+
+double VaaSolver::lineEpsEff(double freq_hz) const {
+  if (options_.dispersion == VaaDispersion::None) return epsEff0_;
+  return epsCal_ * kjEpsEff(freq_hz);
+}
+
+double VaaSolver::lineBeta(double freq_hz) const { return 2 * kPi * freq_hz * std::sqrt(lineEpsEff(freq_hz)) / kC0; }
+
+double VaaSolver::dielectricAttenuation(double freq_hz) const {
+  // Pozar, Microwave Engineering, 4th ed., Eq. 3.198.
+  const auto& p = layout_.params;
+  const double er = p.permittivity, ee = lineEpsEff(freq_hz);
+  if (er <= 1.0) return 0.0;
+  return wavenumber(freq_hz) * er * (ee - 1) * p.loss_tangent / (2 * std::sqrt(ee) * (er - 1));
+}
+
+double VaaSolver::conductorAttenuation(double freq_hz) const {
+  // Pozar Eq. 3.199: alpha_c = R_s / (Z0 W), R_s = 1/(sigma delta_s) = sqrt(omega mu0 / (2 sigma)).
+  const auto& p = layout_.params;
+  const double rs = std::sqrt(kPi * freq_hz * kMu0 / options_.conductivity);
+  return rs / (p.line_impedance * p.line_width);
+}
+
+double VaaSolver::lineAttenuation(double freq_hz) const {
+  return options_.line_loss ? dielectricAttenuation(freq_hz) + conductorAttenuation(freq_hz) : 0.0;
+}
+
+Complex VaaSolver::elementReflection(double freq_hz) const {
+  if (!options_.mismatch) return {0.0, 0.0};
+  // Parallel RLC resonant at the design frequency, R = Z0 (matched there), loaded Q = q_.
+  const double f0 = layout_.params.frequency, z0 = layout_.params.line_impedance;
+  const Complex z = z0 / Complex(1.0, q_ * (freq_hz / f0 - f0 / freq_hz));
+  return (z - z0) / (z + z0);
+}
+
+Complex VaaSolver::lineTransmission(size_t pair, double freq_hz) const {
+  const double len = layout_.pairs.at(pair).line_length;
+  const Complex gamma(lineAttenuation(freq_hz), lineBeta(freq_hz));
+  const double g2 = std::norm(elementReflection(freq_hz));
+  const int st = options_.modulator_state;
+  const double mod = std::pow(10.0, -options_.modulator_loss_db[static_cast<size_t>(st)] / 20.0);
+  const Complex modPhase = std::polar(1.0, -st * options_.modulator_phase_deg * kPi / 180.0);
+  return std::exp(-gamma * len) * (1.0 - g2) * mod * modPhase;
+}
+
+// ---------------------------------------------------------------- solve
+
+std::vector<Amplitudes> VaaSolver::antennaMode(const Direction& radar, const std::optional<Direction>& observer,
+                                               const std::vector<double>& freqs_hz) const {
+  const Direction obs = observer.value_or(radar);
+  const Vec3 rr = directionVector(radar), ro = directionVector(obs);
+  std::vector<Amplitudes> out(freqs_hz.size());
+  for (size_t fi = 0; fi < freqs_hz.size(); ++fi) {
+    const double f = freqs_hz[fi];
+    const double k = wavenumber(f), lambda = kC0 / f;
+    const auto rx = elementPattern(radar, f);  // (theta, phi) components at the radar
+    const auto tx = elementPattern(obs, f);    // at the observer
+    if (rx[0] == 0 && rx[1] == 0) continue;
+    if (tx[0] == 0 && tx[1] == 0) continue;
+    std::vector<Complex> t(layout_.pairs.size());
+    for (size_t kp = 0; kp < t.size(); ++kp) t[kp] = lineTransmission(kp, f);
+    // Self term: the part of the received wave reflected at the element port (load seen by the
+    // antenna: Z0; Gamma_L = (Z0 - Z_in*)/(Z0 + Z_in)), re-radiated by the same element.
+    Complex gl(0.0, 0.0);
+    if (options_.mismatch) {
+      const Complex g = elementReflection(f);
+      const double z0 = layout_.params.line_impedance;
+      const Complex zin = z0 * (1.0 + g) / (1.0 - g);
+      gl = (z0 - std::conj(zin)) / (z0 + zin);
+    }
+    Complex sum(0.0, 0.0);
+    for (size_t e = 0; e < pos_.size(); ++e) {
+      const Vec3& xe = pos_[e];
+      const Vec3& xp = pos_[static_cast<size_t>(partner_[e])];
+      sum += t[pairOf_[e]] * std::exp(Complex(0.0, k * (rr.dot(xe) + ro.dot(xp))));
+      if (gl != Complex(0.0, 0.0)) sum += gl * std::exp(Complex(0.0, k * (rr + ro).dot(xe)));
+    }
+    const Complex c = lambda / std::sqrt(4 * kPi) * sum;
+    Amplitudes& a = out[fi];
+    a[Pol::VV] = c * tx[0] * rx[0];
+    a[Pol::HH] = c * tx[1] * rx[1];
+    a[Pol::VH] = c * tx[0] * rx[1];
+    a[Pol::HV] = c * tx[1] * rx[0];
+  }
+  return out;
+}
+
+std::vector<Amplitudes> VaaSolver::solve(const Direction& radar, const std::optional<Direction>& observer,
+                                         const std::vector<double>& freqs_hz, SolveStats* stats) const {
+  auto out = antennaMode(radar, observer, freqs_hz);
+  if (structural_) {
+    const auto st = structural_->solve(radar, observer, freqs_hz, stats);
+    for (size_t i = 0; i < out.size(); ++i) out[i] += st[i];
+  }
+  return out;
+}
+
+}  // namespace tagforge::em
