@@ -6,6 +6,7 @@
 #include "em/embree_scene.h"
 #include "em/po.h"
 #include "em/sbr.h"
+#include "em/sweep.h"
 #include "bench/fixtures.h"
 #include "geometry/generators.h"
 
@@ -129,3 +130,22 @@ static void BM_PoFacetIntegral(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(facets));
 }
 BENCHMARK(BM_PoFacetIntegral)->Unit(benchmark::kMillisecond);
+
+// The sweep: the 8-bit tag over theta 0..90 x phi -30..30 at 2-degree steps (1,426
+// directions), 79 GHz, 10 rays per wavelength, all threads. Target: <= 120 s on 2 cores.
+static void BM_MilliSignSweep1426(benchmark::State& state) {
+  SbrSolver solver(millisignMesh(), SbrOptions{10.0, 10, 0});
+  SweepSpec sw;
+  sw.freqs_hz = {kFreq};
+  for (int t = 0; t <= 90; t += 2) sw.theta.push_back(t * 3.14159265358979323846 / 180.0);
+  for (int p = -30; p <= 30; p += 2) sw.phi.push_back(p * 3.14159265358979323846 / 180.0);
+  size_t rays = 0, dirs = 0;
+  for (auto _ : state) {
+    const SweepResult r = runSweep(solver, sw);
+    rays += r.stats.rays;
+    dirs += r.directions;
+  }
+  state.counters["directions"] = benchmark::Counter(static_cast<double>(dirs) / static_cast<double>(state.iterations()));
+  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MilliSignSweep1426)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();

@@ -1,1 +1,360 @@
-// placeholder
+// Van Atta array model (em/vaa_model.h) against hand calculations and Hawkeye (docs/em-vaa.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "core/units.h"
+#include "em/analytic.h"
+#include "em/vaa_model.h"
+#include "geometry/spec.h"
+#include "support/near.h"
+
+using namespace tagforge;
+using namespace tagforge::em;
+using geometry::VaaTagParams;
+
+namespace {
+constexpr double kC0 = 299792458.0;
+constexpr double kPiT = 3.14159265358979323846;
+constexpr double kF0 = 24.125e9;
+
+VaaTagParams hawkeye() {
+  const auto spec = geometry::loadSpec(std::string(TAGFORGE_SOURCE_DIR) + "/examples/hawkeye_vaa_4x4.json");
+  return std::get<VaaTagParams>(spec.shape);
+}
+
+VaaOptions ideal(double gain) {
+  VaaOptions o;
+  o.pattern = VaaPattern::Isotropic;
+  o.isotropic_gain = gain;
+  o.ground_taper = 0.0;
+  o.cap_cell_aperture = false;
+  o.line_loss = false;
+  o.mismatch = false;
+  return o;
+}
+
+Complex amp(const Solver& s, double th_deg, double ph_deg, Pol p, double f = kF0) {
+  return s.solve({degToRad(th_deg), degToRad(ph_deg)}, std::nullopt, {f})[0][p];
+}
+double sigma(const Solver& s, double th_deg, double ph_deg, Pol p, double f = kF0) {
+  return std::norm(amp(s, th_deg, ph_deg, p, f));
+}
+
+// PO of a flat rectangular PEC plate (size ax along x, ay along y) in a principal cut
+// (phi = 0: along x, phi = 90: along y), both co-polarizations.
+double platePo(double ax, double ay, double f, double th_deg, double ph_deg) {
+  const double lambda = kC0 / f, k = 2 * kPiT / lambda, th = degToRad(th_deg);
+  const double a = std::abs(std::cos(degToRad(ph_deg))) > 0.5 ? ax : ay;
+  const double s = analytic::sinc(k * a * std::sin(th));
+  return analytic::plateNormal(ax * ay, lambda) * std::cos(th) * std::cos(th) * s * s;
+}
+
+// Fig. 4 style mean gain of the VAA over the equal-sized plate in one cut: the mean over
+// |theta| in [lo, hi] (0.5 deg steps, both sides) of 10 log10(sigma_vaa / sigma_plate_envelope)
+// and, for information, the ratio of the linear means.
+struct CutGain {
+  double meanDbEnvelope = 0, ratioOfMeansDb = 0, meanDbRaw = 0;
+};
+CutGain cutGain(const VaaSolver& s, double ph_deg, Pol p, double lo, double hi) {
+  const double ax = s.boardWidth(), ay = s.boardHeight();
+  const double lambda = kC0 / kF0, k = 2 * kPiT / lambda;
+  const double a = std::abs(std::cos(degToRad(ph_deg))) > 0.5 ? ax : ay;
+  double sumDb = 0, sumRaw = 0, sv = 0, sp = 0;
+  int n = 0;
+  for (int side : {-1, 1})
+    for (double th = lo; th <= hi + 1e-9; th += 0.5) {
+      const double t = side * th;
+      const double phi = t < 0 ? ph_deg + 180 : ph_deg;
+      const double vaa = sigma(s, std::abs(t), phi, p);
+      const double plate = platePo(ax, ay, kF0, std::abs(t), phi);
+      // sidelobe envelope of the plate: sinc^2 -> 1 / (2 x^2) (mean of sin^2 = 1/2)
+      const double x = k * a * std::sin(degToRad(th));
+      const double env = analytic::plateNormal(ax * ay, lambda) * std::pow(std::cos(degToRad(th)), 2) / (2 * x * x);
+      sumDb += 10 * std::log10(vaa / env);
+      sumRaw += 10 * std::log10(vaa / plate);
+      sv += vaa;
+      sp += plate;
+      ++n;
+    }
+  return {sumDb / n, 10 * std::log10(sv / sp), sumRaw / n};
+}
+
+// Full 10 dB beamwidth of the monostatic response in a cut (deg), scanning out from broadside.
+double beamwidth10(const Solver& s, double ph_deg, Pol p) {
+  const double peak = sigma(s, 0, ph_deg, p);
+  double w = 0;
+  for (double side : {ph_deg, ph_deg + 180}) {
+    double th = 0;
+    while (th < 90 && sigma(s, th, side, p) >= 0.1 * peak) th += 0.05;
+    w += th;
+  }
+  return w;
+}
+
+std::string describe(const VaaTagParams& p, double f) {
+  std::ostringstream os;
+  os << p.n << "x" << p.m << " VAA at " << f * 1e-9 << " GHz";
+  return os.str();
+}
+
+VaaTagParams array(int n, int m) {
+  VaaTagParams p;
+  p.n = n;
+  p.m = m;
+  return p;
+}
+
+// A stand-in structural solver: the same amplitude for every input.
+class ConstSolver : public Solver {
+ public:
+  explicit ConstSolver(Complex v) : v_(v) {}
+  std::vector<Amplitudes> solve(const Direction&, const std::optional<Direction>&, const std::vector<double>& f,
+                                SolveStats* = nullptr) const override {
+    Amplitudes a;
+    for (auto& x : a.s) x = v_;
+    return std::vector<Amplitudes>(f.size(), a);
+  }
+  std::string method() const override { return "const"; }
+
+ private:
+  Complex v_;
+};
+
+void expectComplexNear(Complex actual, Complex expected, double relTol, const std::string& what) {
+  EXPECT_LE(std::abs(actual - expected), relTol * std::abs(expected))
+      << what << ": actual " << actual << " vs expected " << expected << " (|diff| " << std::abs(actual - expected)
+      << ", tolerance " << relTol << " relative)";
+}
+}  // namespace
+
+// (1) 2 elements, lossless, matched, isotropic gain G: s = lambda/sqrt(4 pi) G T
+// (exp(jk(r_r.x1 + r_o.x2)) + exp(jk(r_r.x2 + r_o.x1))), T = exp(-j beta L).
+TEST(VaaHandCalc, TwoElementMonostaticAndBistatic) {
+  const double g = 2.0;
+  VaaSolver s(array(1, 2), ideal(g));
+  const auto& L = s.layout();
+  ASSERT_EQ(L.pairs.size(), 1u);
+  const double lambda = kC0 / kF0, k = 2 * kPiT / lambda;
+  const Complex t = std::exp(Complex(0, -s.lineBeta(kF0) * L.pairs[0].line_length));
+  const Eigen::Vector2d a = L.elementCentre(0, 0), b = L.elementCentre(0, 1);
+  const Vec3 x1(a.x(), a.y(), 0), x2(b.x(), b.y(), 0);
+  const double c = lambda / std::sqrt(4 * kPiT);
+  // Monostatic in the xz-plane (the isotropic element is y-polarised: H there), any angle.
+  for (double th : {0.0, 20.0, 55.0}) {
+    const Complex expect = c * g * 2.0 * t;
+    expectComplexNear(amp(s, th, 0, Pol::HH), expect, 1e-9, "2-element monostatic HH at theta " + std::to_string(th));
+    EXPECT_LT(std::abs(amp(s, th, 0, Pol::VV)), 1e-12 * std::abs(expect));
+  }
+  // Monostatic in the yz-plane (the array axis): still retro-directive, V there.
+  expectComplexNear(amp(s, 40, 90, Pol::VV), c * g * 2.0 * t, 1e-9, "2-element monostatic VV at theta 40 phi 90");
+  // Bistatic: radar (30, 0) transmitting H, observer (40, 90) receiving V.
+  const Direction rad{degToRad(30), 0}, obs{degToRad(40), degToRad(90)};
+  const Vec3 rr = directionVector(rad), ro = directionVector(obs);
+  const Complex expect = c * g * t *
+                         (std::exp(Complex(0, k * (rr.dot(x1) + ro.dot(x2)))) + std::exp(Complex(0, k * (rr.dot(x2) + ro.dot(x1)))));
+  const auto got = s.solve(rad, obs, {kF0})[0][Pol::VH];
+  expectComplexNear(got, expect, 1e-9, "2-element bistatic VH, radar (30, 0), observer (40, 90)");
+}
+
+// (1) N elements: monostatic sigma = (N G lambda)^2 / (4 pi) at every angle (retro-directive),
+// so the peak scales with N^2.
+TEST(VaaHandCalc, NElementPeakScalesAsNSquared) {
+  const double g = 3.0, lambda = kC0 / kF0;
+  double sigma2 = 0;
+  for (auto [n, m] : {std::pair{1, 2}, {2, 2}, {4, 4}, {6, 4}, {3, 6}}) {
+    VaaSolver s(array(n, m), ideal(g));
+    const int N = n * m;
+    const double expect = std::pow(N * g * lambda, 2) / (4 * kPiT);
+    for (auto [th, ph, pol] : {std::tuple{0.0, 0.0, Pol::HH}, {35.0, 0.0, Pol::HH}, {60.0, 180.0, Pol::HH},
+                               {35.0, 90.0, Pol::VV}, {50.0, 270.0, Pol::VV}}) {
+      SCOPED_TRACE(describe(s.layout().params, kF0) + " theta " + std::to_string(th) + " phi " + std::to_string(ph));
+      EXPECT_NEAR_REL(sigma(s, th, ph, pol), expect, 1e-9);
+    }
+    if (N == 2) sigma2 = sigma(s, 0, 0, Pol::HH);
+    EXPECT_NEAR_REL(sigma(s, 0, 0, Pol::HH) / sigma2, double(N * N) / 4.0, 1e-9) << describe(s.layout().params, kF0);
+  }
+}
+
+// (2) Retro-directivity: the Hawkeye tag's monostatic return stays within a few dB of its peak
+// out to 30 deg in both cuts, where the equal-sized plate is down by more than 20 dB (30..40 deg).
+TEST(VaaRetro, WideAngleVersusPlate) {
+  VaaSolver s(hawkeye());
+  const double ax = s.boardWidth(), ay = s.boardHeight();
+  for (auto [ph, pol] : {std::pair{0.0, Pol::HH}, {90.0, Pol::VV}}) {
+    const double peak = sigma(s, 0, ph, pol);
+    const double platePeak = platePo(ax, ay, kF0, 0, ph);
+    double plateMax = 0;
+    for (double th = 30; th <= 40 + 1e-9; th += 0.1) plateMax = std::max(plateMax, platePo(ax, ay, kF0, th, ph));
+    for (double th = 0; th <= 30 + 1e-9; th += 5) {
+      SCOPED_TRACE("phi " + std::to_string(ph) + " theta " + std::to_string(th));
+      EXPECT_GT(sigma(s, th, ph, pol), peak * std::pow(10.0, -0.4));  // within 4 dB
+    }
+    EXPECT_LT(plateMax, platePeak * 1e-2) << "plate over theta 30..40 deg, phi " << ph;
+    EXPECT_GT(sigma(s, 40, ph, pol), peak * std::pow(10.0, -0.8)) << "phi " << ph;  // within 8 dB at 40 deg
+  }
+}
+
+// (3) Hawkeye Fig. 4: mean gain over the equal-sized flat plate. Definition (docs/em-vaa.md):
+// mean over theta in [-60, -10] and [10, 60] deg (0.5 deg steps) of 10 log10(sigma_vaa / sigma_plate),
+// monostatic co-pol, azimuth cut = xz-plane (H-plane of the patches, HH), elevation cut =
+// yz-plane (E-plane, VV); the plate is the PO pattern of the board-sized PEC plate. The
+// reported number is the mean of the two cuts.
+TEST(VaaHawkeye, MeanGainOverPlate) {
+  VaaSolver s(hawkeye());
+  const auto az = cutGain(s, 0, Pol::HH, 10, 60);
+  const auto el = cutGain(s, 90, Pol::VV, 10, 60);
+  const double mean = 0.5 * (az.meanDbRaw + el.meanDbRaw);
+  std::cout << "[ VaaHawkeye ] mean gain over plate, |theta| 10..60 deg: azimuth " << az.meanDbRaw
+            << " dB, elevation " << el.meanDbRaw << " dB, mean " << mean << " dB (Hawkeye: 17.2 dB); "
+            << "against the plate's sidelobe envelope: " << az.meanDbEnvelope << " / " << el.meanDbEnvelope
+            << " dB; ratio of linear means: " << az.ratioOfMeansDb << " / " << el.ratioOfMeansDb << " dB\n";
+  EXPECT_GE(mean, 14.0) << "azimuth " << az.meanDbRaw << " dB, elevation " << el.meanDbRaw << " dB";
+  EXPECT_LE(mean, 20.0) << "azimuth " << az.meanDbRaw << " dB, elevation " << el.meanDbRaw << " dB";
+}
+
+// (3) 10 dB beamwidths of the monostatic co-pol response: Hawkeye 90 deg (azimuth) and 140 deg (elevation).
+TEST(VaaHawkeye, TenDbBeamwidths) {
+  VaaSolver s(hawkeye());
+  const double az = beamwidth10(s, 0, Pol::HH), el = beamwidth10(s, 90, Pol::VV);
+  std::cout << "[ VaaHawkeye ] 10 dB beamwidth azimuth " << az << " deg, elevation " << el << " deg\n";
+  EXPECT_NEAR(az, 90.0, 20.0) << "azimuth (xz-plane, HH) 10 dB beamwidth";
+  EXPECT_NEAR(el, 140.0, 20.0) << "elevation (yz-plane, VV) 10 dB beamwidth";
+}
+
+// (4) A 9 lambda_g spread across the 250 MHz band: the phase of the longest line relative to the
+// shortest moves by 360 * 9 * (125 MHz / 24.125 GHz) = 16.79 deg at the band edge (Hawkeye: 16.9);
+// two equal groups of pairs 16.79 deg apart lose 20 log10 cos(8.39 deg) = 0.094 dB of power
+// (Hawkeye's 0.05 dB is 10 log10 of that factor, see docs/em-vaa.md).
+TEST(VaaLines, NineLambdaGSpreadPhaseMisalignment) {
+  VaaSolver s(hawkeye(), ideal(1.0));
+  const double lg = s.layout().params.lambda_g, edge = kF0 + 125e6;
+  const double dphi = (s.lineBeta(edge) - s.lineBeta(kF0)) * 9 * lg * 180 / kPiT;
+  EXPECT_NEAR_REL(dphi, 360.0 * 9 * 125e6 / kF0, 1e-9);
+  EXPECT_NEAR(dphi, 16.9, 0.2) << "phase misalignment at the band edge (deg)";
+  const double lossDb = -20 * std::log10(std::cos(0.5 * dphi * kPiT / 180));
+  EXPECT_NEAR(lossDb, 0.094, 0.002);
+  EXPECT_NEAR(0.5 * lossDb, 0.05, 0.005) << "Hawkeye's 0.05 dB (10 log10 of the amplitude factor)";
+  // The solver's own array loss for the Hawkeye table (spread 6 lambda_g) at the band edge,
+  // isotropic lossless elements: |sum T_k|^2 / (sum |T_k|)^2 against the hand sum.
+  const auto& pairs = s.layout().pairs;
+  Complex hand(0, 0);
+  for (const auto& p : pairs) hand += std::exp(Complex(0, -s.lineBeta(edge) * p.line_length));
+  const double handLoss = std::norm(hand) / std::pow(double(pairs.size()), 2);
+  const double lambda0 = kC0 / kF0, lambda1 = kC0 / edge;
+  const double ratio = sigma(s, 0, 0, Pol::HH, edge) / sigma(s, 0, 0, Pol::HH, kF0) * std::pow(lambda0 / lambda1, 2);
+  EXPECT_NEAR_REL(ratio, handLoss, 1e-9);
+  std::cout << "[ VaaLines ] 9 lambda_g: " << dphi << " deg, " << lossDb << " dB (two groups); Hawkeye table at "
+            << edge * 1e-9 << " GHz: " << -10 * std::log10(ratio) << " dB\n";
+  // With Kirschning-Jansen dispersion the phase slope is the group delay: larger.
+  VaaOptions o = ideal(1.0);
+  o.dispersion = VaaDispersion::KirschningJansen;
+  VaaSolver sd(hawkeye(), o);
+  EXPECT_NEAR_REL(sd.lineBeta(kF0), s.lineBeta(kF0), 1e-12);  // calibrated to lambda_g at the design frequency
+  const double dphiKj = (sd.lineBeta(edge) - sd.lineBeta(kF0)) * 9 * lg * 180 / kPiT;
+  std::cout << "[ VaaLines ] with Kirschning-Jansen dispersion: " << dphiKj << " deg\n";
+  EXPECT_GT(dphiKj, dphi);
+  EXPECT_LT(dphiKj, 1.3 * dphi);
+}
+
+// Line loss formulas (Pozar Eqs. 3.198, 3.199) and the pair transmission.
+TEST(VaaLines, LossFormulasAndTransmission) {
+  VaaSolver s(hawkeye());
+  const auto& p = s.layout().params;
+  const double ee = std::pow(kC0 / (kF0 * p.lambda_g), 2), k0 = 2 * kPiT * kF0 / kC0;
+  const double ad = k0 * p.permittivity * (ee - 1) * p.loss_tangent / (2 * std::sqrt(ee) * (p.permittivity - 1));
+  const double sigmaCu = 5.8e7, mu0 = 4e-7 * kPiT;
+  const double skin = std::sqrt(2 / (2 * kPiT * kF0 * mu0 * sigmaCu));
+  const double ac = 1 / (sigmaCu * skin) / (p.line_impedance * p.line_width);
+  EXPECT_NEAR_REL(s.dielectricAttenuation(kF0), ad, 1e-12);
+  EXPECT_NEAR_REL(s.conductorAttenuation(kF0), ac, 1e-12);
+  EXPECT_NEAR_REL(skin, 0.4255e-6, 1e-3);  // copper at 24.125 GHz: 0.4255 um
+  for (size_t k = 0; k < s.layout().pairs.size(); ++k) {
+    const double len = s.layout().pairs[k].line_length;
+    EXPECT_NEAR_REL(std::abs(s.lineTransmission(k, kF0)), std::exp(-(ad + ac) * len), 1e-12) << "pair " << k;
+  }
+}
+
+// Mismatch: parallel RLC with the design Q; matched at the design frequency, |Gamma| = 1/sqrt(5)
+// where Q (f/f0 - f0/f) = 1.
+TEST(VaaMismatch, ResonantFit) {
+  VaaSolver s(hawkeye());
+  const double q = s.qFactor();
+  EXPECT_NEAR(q, 16.9, 1.0);  // Jackson's VSWR-2 bandwidth for the Hawkeye patch: 4.2 %
+  EXPECT_LT(std::abs(s.elementReflection(kF0)), 1e-12);
+  const double x = 1.0 / q;  // f/f0 - f0/f = x
+  const double f = kF0 * (x + std::sqrt(x * x + 4)) / 2;
+  EXPECT_NEAR_REL(std::abs(s.elementReflection(f)), 1 / std::sqrt(5.0), 1e-9);
+  // Hawkeye's measured S11 < -10 dB over 24.0 .. 24.25 GHz.
+  for (double fe : {24.0e9, 24.25e9}) EXPECT_LT(20 * std::log10(std::abs(s.elementReflection(fe))), -10.0) << fe;
+}
+
+// (5) Modulator: state 1 multiplies the antenna mode by -1 and its insertion loss; the
+// structural part is unchanged.
+TEST(VaaModulator, StateOneFlipsSignWithInsertionLoss) {
+  const Complex st(1e-3, -2e-3);
+  const ConstSolver structural(st);
+  VaaOptions o0, o1;
+  o0.modulator_loss_db = o1.modulator_loss_db = {0.0, 1.17};
+  o1.modulator_state = 1;
+  VaaSolver s0(hawkeye(), o0, &structural), s1(hawkeye(), o1, &structural);
+  const double il = std::pow(10.0, -1.17 / 20);
+  int checked = 0;
+  for (auto [th, ph] : {std::pair{0.0, 0.0}, {30.0, 0.0}, {45.0, 90.0}, {25.0, 45.0}})
+    for (Pol p : kAllPols) {
+      const Complex a0 = amp(s0, th, ph, p) - st;
+      const Complex a1 = amp(s1, th, ph, p) - st;
+      if (std::abs(a0) < 1e-9) continue;
+      ++checked;
+      expectComplexNear(a1, -il * a0, 1e-9,
+                        std::string("state 1 vs state 0, pol ") + polName(p) + " theta " + std::to_string(th) +
+                            " phi " + std::to_string(ph));
+    }
+  EXPECT_GE(checked, 6);
+}
+
+// (6) A Van Atta array never beats the flat plate of the same aperture at broadside.
+TEST(VaaPlate, NeverBeatsPlateAtBroadside) {
+  VaaSolver s(hawkeye());
+  for (double f : {23.5e9, 24.0e9, 24.125e9, 24.25e9, 25.0e9}) {
+    const double plate = platePo(s.boardWidth(), s.boardHeight(), f, 0, 0);
+    for (Pol p : {Pol::VV, Pol::HH}) EXPECT_LT(sigma(s, 0, 0, p, f), plate) << describe(s.layout().params, f);
+  }
+  // Even with absurd element gain the cell-aperture cap holds the broadside value at
+  // 4 pi (N A_cell)^2 / lambda^2 <= the plate of the board (which contains the cells).
+  for (auto [n, m] : {std::pair{1, 2}, {2, 2}, {4, 4}, {8, 2}}) {
+    VaaOptions o = ideal(100.0);
+    o.cap_cell_aperture = true;
+    VaaSolver sa(array(n, m), o);
+    const double lambda = kC0 / kF0, a = n * m * sa.cellArea();
+    const double capped = analytic::plateNormal(a, lambda);
+    EXPECT_NEAR_REL(sigma(sa, 0, 0, Pol::HH), capped, 1e-9) << describe(sa.layout().params, kF0);
+    EXPECT_LE(capped, platePo(sa.boardWidth(), sa.boardHeight(), kF0, 0, 0)) << describe(sa.layout().params, kF0);
+  }
+}
+
+// Polarization: co-pol only in the principal cuts; off them the y-polarised patch gives
+// cross-pol, and the monostatic matrix is symmetric (reciprocity).
+TEST(VaaPolarization, PrincipalCutsAndReciprocity) {
+  VaaSolver s(hawkeye());
+  const double co = sigma(s, 30, 0, Pol::HH);
+  EXPECT_LT(sigma(s, 30, 0, Pol::VV), 1e-20 * co);
+  EXPECT_LT(sigma(s, 30, 0, Pol::VH), 1e-20 * co);
+  EXPECT_LT(sigma(s, 30, 90, Pol::HH), 1e-20 * co);
+  const Complex vh = amp(s, 30, 45, Pol::VH), hv = amp(s, 30, 45, Pol::HV);
+  EXPECT_GT(std::abs(vh), 0.1 * std::abs(amp(s, 30, 45, Pol::HH)));
+  expectComplexNear(vh, hv, 1e-12, "monostatic VH vs HV at (30, 45)");
+  // Below the horizon (behind the ground plane) the antenna mode is zero.
+  EXPECT_EQ(sigma(s, 120, 0, Pol::HH), 0.0);
+}
+
+// The structural part is added coherently.
+TEST(VaaStructural, AddedCoherently) {
+  const Complex st(0.01, 0.02);
+  const ConstSolver structural(st);
+  VaaSolver a(hawkeye()), b(hawkeye(), {}, &structural);
+  for (Pol p : kAllPols) expectComplexNear(amp(b, 20, 10, p), amp(a, 20, 10, p) + st, 1e-12, polName(p));
+  EXPECT_EQ(b.method(), "vaa");
+}
