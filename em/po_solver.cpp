@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "em/po.h"
 
 namespace tagforge::em {
@@ -29,8 +30,9 @@ std::vector<Amplitudes> PoSolver::solve(const Direction& radar, const std::optio
   const size_t nChunks = (nt + kChunkFacets - 1) / kChunkFacets;
   ChunkResults chunks(nChunks, nf);
   const int threads = options_.threads > 0 ? options_.threads : omp_get_max_threads();
+  ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (size_t c = 0; c < nChunks; ++c) {
+  for (size_t c = 0; c < nChunks; ++c) errors.run([&] {
     const size_t begin = c * kChunkFacets, end = std::min(nt, begin + kChunkFacets);
     std::vector<uint32_t> lit;
     std::vector<RayQuery> q;
@@ -79,7 +81,8 @@ std::vector<Amplitudes> PoSolver::solve(const Direction& radar, const std::optio
     }
     chunks.amplitudes[c] = local;
     chunks.stats[c] = st;
-  }
+  });
+  errors.rethrow();
   return chunks.reduce(stats);
 }
 

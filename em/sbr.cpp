@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "em/fastmath.h"
 
 namespace tagforge::em {
@@ -68,8 +69,13 @@ SbrSolver::Grid SbrSolver::launchGrid(const Direction& radar, double maxFreq_hz)
   // Cells tile the projected extent exactly (spacing <= the requested one), so that faces
   // aligned with the extent are covered without a partial column of tubes.
   const double eu = std::max(umax - umin, 1e-12), ev = std::max(vmax - vmin, 1e-12);
-  g.nu = std::max(1, static_cast<int>(std::ceil(eu / target - 1e-9)));
-  g.nv = std::max(1, static_cast<int>(std::ceil(ev / target - 1e-9)));
+  const double nuD = std::ceil(eu / target - 1e-9), nvD = std::ceil(ev / target - 1e-9);
+  if (nuD * nvD > 4.0e9)
+    throw InputError("", "", "the ray grid of " + std::to_string(static_cast<long long>(nuD)) + " x " +
+                                 std::to_string(static_cast<long long>(nvD)) +
+                                 " rays for one direction exceeds 4e9; lower the ray density or the frequency");
+  g.nu = std::max(1, static_cast<int>(nuD));
+  g.nv = std::max(1, static_cast<int>(nvD));
   const double su = eu / g.nu, sv = ev / g.nv;
   g.spacing = std::max(su, sv);
   const double back = radius_ * 1.5 + lambda;
@@ -222,6 +228,7 @@ std::vector<Amplitudes> SbrSolver::solve(const Direction& radar, const std::opti
       }
     }
   }
+  ParallelErrors errors;
 #pragma omp parallel num_threads(threads)
   {
     // Per-thread buffers, reused across chunks (no allocation or page faults in the loop).
@@ -234,7 +241,7 @@ std::vector<Amplitudes> SbrSolver::solve(const Direction& radar, const std::opti
     active.reserve(kChunkRays);
     next.reserve(kChunkRays);
 #pragma omp for schedule(dynamic, 1)
-    for (size_t c = 0; c < nChunks; ++c) {
+    for (size_t c = 0; c < nChunks; ++c) errors.run([&] {
       const size_t begin = c * kChunkRays, end = std::min(nRays, begin + kChunkRays);
       active.clear();
       pending.clear();
@@ -378,8 +385,9 @@ std::vector<Amplitudes> SbrSolver::solve(const Direction& radar, const std::opti
       }
       chunks.amplitudes[c] = acc;
       chunks.stats[c] = st;
-    }
+    });
   }
+  errors.rethrow();
   return chunks.reduce(stats);
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "core/units.h"
 
 namespace tagforge::em {
@@ -34,15 +35,19 @@ SweepResult runSweep(const Solver& solver, const SweepSpec& spec, const std::fun
   const int threads = spec.threads > 0 ? spec.threads : omp_get_max_threads();
   // One direction per task; a single direction runs its own parallel loop instead.
   const bool outer = nDir > 1;
+  ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(outer ? threads : 1)
   for (size_t d = 0; d < nDir; ++d) {
-    const size_t ti = d / np, pi = d % np;
-    const auto amps = solver.solve({spec.theta[ti], spec.phi[pi]}, spec.observer, spec.freqs_hz, &stats[d]);
-    for (size_t fi = 0; fi < spec.freqs_hz.size(); ++fi)
-      for (size_t k = 0; k < spec.pols.size(); ++k) r.map.at(fi, ti, pi, k) = amps[fi][spec.pols[k]];
-    const size_t n = ++done;
-    if (progress && omp_get_thread_num() == 0) progress(n, nDir);
+    errors.run([&] {
+      const size_t ti = d / np, pi = d % np;
+      const auto amps = solver.solve({spec.theta[ti], spec.phi[pi]}, spec.observer, spec.freqs_hz, &stats[d]);
+      for (size_t fi = 0; fi < spec.freqs_hz.size(); ++fi)
+        for (size_t k = 0; k < spec.pols.size(); ++k) r.map.at(fi, ti, pi, k) = amps[fi][spec.pols[k]];
+      const size_t n = ++done;
+      if (progress && omp_get_thread_num() == 0) progress(n, nDir);
+    });
   }
+  errors.rethrow();
   for (const auto& s : stats) r.stats += s;
   r.directions = nDir;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

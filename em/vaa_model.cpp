@@ -239,7 +239,7 @@ std::vector<Amplitudes> VaaSolver::antennaMode(const Direction& radar, const std
       sum += t[pairOf_[e]] * std::exp(Complex(0.0, k * (rr.dot(xe) + ro.dot(xp))));
       if (gl != Complex(0.0, 0.0)) sum += gl * std::exp(Complex(0.0, k * (rr + ro).dot(xe)));
     }
-    const Complex c = lambda / std::sqrt(4 * kPi) * sum;
+    const Complex c = lambda / std::sqrt(4 * kPi) * std::polar(1.0, options_.antenna_phase_deg * kPi / 180.0) * sum;
     Amplitudes& a = out[fi];
     a[Pol::VV] = c * tx[0] * rx[0];
     a[Pol::HH] = c * tx[1] * rx[1];

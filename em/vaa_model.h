@@ -26,6 +26,7 @@
 // | modulator_state        | -    | 0       | 0, 1 |
 // | modulator_phase_deg    | deg  | 180     | any (extra phase of state 1) |
 // | modulator_loss_db      | dB   | {0, 0}  | >= 0 per state |
+// | antenna_phase_deg      | deg  | 0       | any (reference phase of the antenna mode vs the structural mode; uncalibrated) |
 #include <array>
 #include <map>
 #include <mutex>
@@ -62,6 +63,7 @@ struct VaaOptions {
   int modulator_state = 0;
   double modulator_phase_deg = 180.0;
   std::array<double, 2> modulator_loss_db{0.0, 0.0};
+  double antenna_phase_deg = 0.0;
 };
 
 class VaaSolver : public Solver {

@@ -249,7 +249,8 @@ TEST_F(Cli, RcsBadFlagsExit2WithoutOutput) {
                {"--freq 79GHz --theta 0 --pol XY", "error: --pol: unknown polarization 'XY'"},
                {"--freq 79GHz --theta 0 --bistatic-theta 10", "error: --bistatic-theta: give both"},
                {"--freq 79GHz --theta 0 --method fdtd", "error: "},
-               {"--freq 79GHz --theta 0 --rays-per-lambda 0", "error: "}};
+               {"--freq 79GHz --theta 0 --rays-per-lambda 0", "error: "},
+               {"--freq 79000GHz --theta 0:10:5 --rays-per-lambda 100", "error: the ray grid of"}};
   for (const auto& c : cases) {
     const RunResult r = run(base + " " + c.flags);
     EXPECT_EQ(r.code, 2) << c.flags << "\n" << r.err;

@@ -7,8 +7,10 @@
 
 #include "core/units.h"
 #include "em/analytic.h"
+#include "em/po_solver.h"
 #include "em/vaa_model.h"
 #include "geometry/spec.h"
+#include "geometry/vaa_tag.h"
 #include "support/near.h"
 
 using namespace tagforge;
@@ -58,14 +60,14 @@ double platePo(double ax, double ay, double f, double th_deg, double ph_deg) {
 struct CutGain {
   double meanDbEnvelope = 0, ratioOfMeansDb = 0, meanDbRaw = 0;
 };
-CutGain cutGain(const VaaSolver& s, double ph_deg, Pol p, double lo, double hi) {
+CutGain cutGain(const VaaSolver& s, double ph_deg, Pol p, double lo, double hi, double step = 0.5) {
   const double ax = s.boardWidth(), ay = s.boardHeight();
   const double lambda = kC0 / kF0, k = 2 * kPiT / lambda;
   const double a = std::abs(std::cos(degToRad(ph_deg))) > 0.5 ? ax : ay;
   double sumDb = 0, sumRaw = 0, sv = 0, sp = 0;
   int n = 0;
   for (int side : {-1, 1})
-    for (double th = lo; th <= hi + 1e-9; th += 0.5) {
+    for (double th = lo; th <= hi + 1e-9; th += step) {
       const double t = side * th;
       const double phi = t < 0 ? ph_deg + 180 : ph_deg;
       const double vaa = sigma(s, std::abs(t), phi, p);
@@ -198,19 +200,25 @@ TEST(VaaRetro, WideAngleVersusPlate) {
 }
 
 // (3) Hawkeye Fig. 4: mean gain over the equal-sized flat plate. Definition (docs/em-vaa.md):
-// mean over theta in [-60, -10] and [10, 60] deg (0.5 deg steps) of 10 log10(sigma_vaa / sigma_plate),
+// mean over theta in [-60, -10] and [10, 60] deg (0.05 deg steps) of 10 log10(sigma_vaa / sigma_plate),
 // monostatic co-pol, azimuth cut = xz-plane (H-plane of the patches, HH), elevation cut =
 // yz-plane (E-plane, VV); the plate is the PO pattern of the board-sized PEC plate. The
 // reported number is the mean of the two cuts.
 TEST(VaaHawkeye, MeanGainOverPlate) {
   VaaSolver s(hawkeye());
-  const auto az = cutGain(s, 0, Pol::HH, 10, 60);
-  const auto el = cutGain(s, 90, Pol::VV, 10, 60);
+  const auto az = cutGain(s, 0, Pol::HH, 10, 60, 0.05);
+  const auto el = cutGain(s, 90, Pol::VV, 10, 60, 0.05);
   const double mean = 0.5 * (az.meanDbRaw + el.meanDbRaw);
   std::cout << "[ VaaHawkeye ] mean gain over plate, |theta| 10..60 deg: azimuth " << az.meanDbRaw
             << " dB, elevation " << el.meanDbRaw << " dB, mean " << mean << " dB (Hawkeye: 17.2 dB); "
             << "against the plate's sidelobe envelope: " << az.meanDbEnvelope << " / " << el.meanDbEnvelope
             << " dB; ratio of linear means: " << az.ratioOfMeansDb << " / " << el.ratioOfMeansDb << " dB\n";
+  // The dB mean integrates a log singularity at the plate's nulls (integrable): it converges
+  // with the step; 0.5 deg steps are within 0.3 dB.
+  const double coarse =
+      0.5 * (cutGain(s, 0, Pol::HH, 10, 60, 0.5).meanDbRaw + cutGain(s, 90, Pol::VV, 10, 60, 0.5).meanDbRaw);
+  std::cout << "[ VaaHawkeye ] same with 0.5 deg steps: " << coarse << " dB\n";
+  EXPECT_NEAR(coarse, mean, 0.3);
   EXPECT_GE(mean, 14.0) << "azimuth " << az.meanDbRaw << " dB, elevation " << el.meanDbRaw << " dB";
   EXPECT_LE(mean, 20.0) << "azimuth " << az.meanDbRaw << " dB, elevation " << el.meanDbRaw << " dB";
 }
@@ -357,4 +365,45 @@ TEST(VaaStructural, AddedCoherently) {
   VaaSolver a(hawkeye()), b(hawkeye(), {}, &structural);
   for (Pol p : kAllPols) expectComplexNear(amp(b, 20, 10, p), amp(a, 20, 10, p) + st, 1e-12, polName(p));
   EXPECT_EQ(b.method(), "vaa");
+}
+
+// Structural mode from PO of the tag's metal (ground at z = -h, patches and lines at z = 0),
+// added coherently: the Fig. 4 mean gain (same definition as above) and the broadside value.
+TEST(VaaHawkeye, MeanGainWithPoStructuralMode) {
+  const auto params = hawkeye();
+  const PoSolver po(geometry::makeVaaTag(params), PoOptions{kC0 / kF0 / 8, 1});
+  VaaSolver s(params, {}, &po), a(params);
+  const auto az = cutGain(s, 0, Pol::HH, 10, 60);
+  const auto el = cutGain(s, 90, Pol::VV, 10, 60);
+  const double mean = 0.5 * (az.meanDbRaw + el.meanDbRaw);
+  const double plate = platePo(s.boardWidth(), s.boardHeight(), kF0, 0, 0);
+  std::cout << "[ VaaHawkeye ] with PO structural mode: azimuth " << az.meanDbRaw << " dB, elevation " << el.meanDbRaw
+            << " dB, mean " << mean << " dB; broadside total " << 10 * std::log10(sigma(s, 0, 0, Pol::HH))
+            << " dBsm, antenna mode " << 10 * std::log10(sigma(a, 0, 0, Pol::HH)) << " dBsm, structural "
+            << 10 * std::log10(sigma(po, 0, 0, Pol::HH)) << " dBsm, plate " << 10 * std::log10(plate) << " dBsm\n";
+  EXPECT_GE(mean, 14.0);
+  EXPECT_LE(mean, 20.0);
+}
+
+// The table in docs/em-vaa.md: Fig. 4 numbers against the ground-taper exponent q and the
+// averaging range. The beamwidths narrow as q grows.
+TEST(VaaHawkeye, SensitivityTable) {
+  double lastAz = 1e9, lastEl = 1e9;
+  for (double q : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    VaaOptions o;
+    o.ground_taper = q;
+    VaaSolver s(hawkeye(), o);
+    const double az = beamwidth10(s, 0, Pol::HH), el = beamwidth10(s, 90, Pol::VV);
+    std::cout << "| " << q << " | " << 10 * std::log10(s.elementDirectivity(kF0)) << " | "
+              << 10 * std::log10(s.elementBroadsideGain(kF0)) << " | " << az << " | " << el;
+    for (double lo : {5.0, 10.0, 20.0}) {
+      const double a = cutGain(s, 0, Pol::HH, lo, 60, 0.05).meanDbRaw, e = cutGain(s, 90, Pol::VV, lo, 60, 0.05).meanDbRaw;
+      std::cout << " | " << a << " / " << e << " / " << 0.5 * (a + e);
+    }
+    std::cout << " |\n";
+    EXPECT_LE(az, lastAz);
+    EXPECT_LE(el, lastEl);
+    lastAz = az;
+    lastEl = el;
+  }
 }
