@@ -166,3 +166,28 @@ TEST(Sweep, MapIdenticalForAnyThreadCountAndRun) {
   }
   EXPECT_EQ(one.stats.rays, two.stats.rays);
 }
+
+TEST(Sbr, DihedralRolled45DegreesIsPureCrossPol) {
+  // A dihedral rolled by psi about the look direction scatters S ~ [[cos 2psi, sin 2psi],
+  // [sin 2psi, -cos 2psi]]: at psi = 45 deg all the double-bounce power is in VH and HV. This
+  // checks the polarization bookkeeping through both reflections (E_r = 2 (n.E) n - E).
+  const double a = 10 * kLambda;
+  Mesh m = makeDihedral({a, a});
+  const Direction look{degToRad(45), 0.0};
+  Eigen::Affine3d roll = Eigen::Affine3d::Identity();
+  roll.linear() = Eigen::AngleAxisd(degToRad(45), directionVector(look)).toRotationMatrix();
+  m.transform(roll);
+  SbrSolver s(m, {});
+  const auto r = s.solve(look, std::nullopt, {kFreq});
+  const double peak = analytic::dihedralPeak(a, a, kLambda);
+  EXPECT_NEAR_DB(std::norm(r[0][Pol::VH]), peak, 0.5);
+  EXPECT_NEAR_DB(std::norm(r[0][Pol::HV]), peak, 0.5);
+  EXPECT_LT(std::norm(r[0][Pol::VV]), peak * 0.01);
+  EXPECT_LT(std::norm(r[0][Pol::HH]), peak * 0.01);
+  // Unrolled: co-pol, with VV and HH in opposite phase (two reflections).
+  SbrSolver s0(makeDihedral({a, a}), {});
+  const auto r0 = s0.solve(look, std::nullopt, {kFreq});
+  EXPECT_NEAR_DB(std::norm(r0[0][Pol::VV]), peak, 0.5);
+  EXPECT_LT(std::norm(r0[0][Pol::VH]), peak * 1e-6);
+  EXPECT_LT(std::real(r0[0][Pol::VV] * std::conj(r0[0][Pol::HH])), 0.0);
+}
