@@ -17,8 +17,13 @@ void require(bool ok, const std::string& what) {
 }
 }  // namespace
 
-VaaSolver::VaaSolver(const geometry::VaaTagParams& params, VaaOptions options, const Solver* structural)
+VaaSolver::VaaSolver(const geometry::VaaTagParams& params, VaaOptions options, const Solver* structural,
+                     const Eigen::Affine3d& worldFromTag)
     : layout_(geometry::vaaLayout(params)), options_(options), structural_(structural) {
+  rot_ = worldFromTag.linear();
+  if (!(rot_.transpose() * rot_).isApprox(Eigen::Matrix3d::Identity(), 1e-9) || rot_.determinant() < 0)
+    throw std::invalid_argument("VaaSolver: worldFromTag must be a rotation plus a translation");
+  const Vec3 shift = worldFromTag.translation();
   require(options_.ground_taper >= 0 && options_.ground_taper <= 4, "ground_taper must be in [0, 4]");
   require(options_.isotropic_gain > 0, "isotropic_gain must be > 0");
   require(options_.element_efficiency > 0 && options_.element_efficiency <= 1, "element_efficiency must be in (0, 1]");
@@ -35,7 +40,7 @@ VaaSolver::VaaSolver(const geometry::VaaTagParams& params, VaaOptions options, c
   for (int j = 0; j < m; ++j)
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector2d c = layout_.elementCentre(i, j);
-      pos_[static_cast<size_t>(i + n * j)] = Vec3(c.x(), c.y(), 0.0);
+      pos_[static_cast<size_t>(i + n * j)] = rot_ * Vec3(c.x(), c.y(), 0.0) + shift;
     }
   for (size_t k = 0; k < layout_.pairs.size(); ++k) {
     const auto& pr = layout_.pairs[k];
@@ -209,6 +214,17 @@ Complex VaaSolver::lineTransmission(size_t pair, double freq_hz) const {
 
 // ---------------------------------------------------------------- solve
 
+std::array<double, 2> VaaSolver::worldPattern(const Direction& world, double freq_hz) const {
+  const Vec3 rw = directionVector(world);
+  const Vec3 rt = rot_.transpose() * rw;
+  const double z = std::max(-1.0, std::min(1.0, rt.z()));
+  Direction dt{std::acos(z), std::atan2(rt.y(), rt.x())};
+  if (std::hypot(rt.x(), rt.y()) < 1e-12) dt.phi = 0.0;
+  const auto p = elementPattern(dt, freq_hz);
+  const Vec3 pw = rot_ * (p[0] * thetaHat(dt) + p[1] * phiHat(dt));
+  return {pw.dot(thetaHat(world)), pw.dot(phiHat(world))};
+}
+
 std::vector<Amplitudes> VaaSolver::antennaMode(const Direction& radar, const std::optional<Direction>& observer,
                                                const std::vector<double>& freqs_hz) const {
   const Direction obs = observer.value_or(radar);
@@ -217,8 +233,8 @@ std::vector<Amplitudes> VaaSolver::antennaMode(const Direction& radar, const std
   for (size_t fi = 0; fi < freqs_hz.size(); ++fi) {
     const double f = freqs_hz[fi];
     const double k = wavenumber(f), lambda = kC0 / f;
-    const auto rx = elementPattern(radar, f);  // (theta, phi) components at the radar
-    const auto tx = elementPattern(obs, f);    // at the observer
+    const auto rx = worldPattern(radar, f);  // (theta, phi) components at the radar, world basis
+    const auto tx = worldPattern(obs, f);    // at the observer
     if (rx[0] == 0 && rx[1] == 0) continue;
     if (tx[0] == 0 && tx[1] == 0) continue;
     std::vector<Complex> t(layout_.pairs.size());

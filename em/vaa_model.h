@@ -28,6 +28,7 @@
 // | modulator_loss_db      | dB   | {0, 0}  | >= 0 per state |
 // | antenna_phase_deg      | deg  | 0       | any (reference phase of the antenna mode vs the structural mode; uncalibrated) |
 #include <array>
+#include <Eigen/Geometry>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -69,9 +70,13 @@ struct VaaOptions {
 class VaaSolver : public Solver {
  public:
   // params: the tag (completed and validated through geometry::vaaLayout; throws InputError).
-  // structural: optional solver of the tag's metal in the same tag frame (not owned; must outlive
-  // this object); its amplitudes are added coherently. Throws std::invalid_argument on bad options.
-  VaaSolver(const geometry::VaaTagParams& params, VaaOptions options = {}, const Solver* structural = nullptr);
+  // structural: optional solver of the tag's metal in the world frame (not owned; must outlive
+  // this object); its amplitudes are added coherently. worldFromTag: placement of the tag
+  // (a spec's worldFromShape: rotation + translation, no scaling); directions, polarization
+  // bases and phases of solve() are in the world frame. Throws std::invalid_argument on bad
+  // options or a non-rigid transform.
+  VaaSolver(const geometry::VaaTagParams& params, VaaOptions options = {}, const Solver* structural = nullptr,
+            const Eigen::Affine3d& worldFromTag = Eigen::Affine3d::Identity());
 
   std::vector<Amplitudes> solve(const Direction& radar, const std::optional<Direction>& observer,
                                 const std::vector<double>& freqs_hz, SolveStats* stats = nullptr) const override;
@@ -84,7 +89,7 @@ class VaaSolver : public Solver {
   // ---- pieces of the model (exposed for tests and reports)
   const geometry::VaaLayout& layout() const { return layout_; }
   const VaaOptions& options() const { return options_; }
-  // Element pattern vector at direction d (theta_hat, phi_hat components), |p|^2 = gain.
+  // Element pattern vector at direction d of the TAG frame (theta_hat, phi_hat components), |p|^2 = gain.
   std::array<double, 2> elementPattern(const Direction& d, double freq_hz) const;
   double elementGain(const Direction& d, double freq_hz) const;
   double elementBroadsideGain(double freq_hz) const;  // after efficiency and the aperture cap
@@ -108,7 +113,8 @@ class VaaSolver : public Solver {
   geometry::VaaLayout layout_;
   VaaOptions options_;
   const Solver* structural_ = nullptr;
-  std::vector<Vec3> pos_;        // element centres, index e = i + n j
+  Eigen::Matrix3d rot_ = Eigen::Matrix3d::Identity();  // world from tag (rotation)
+  std::vector<Vec3> pos_;        // element centres in the world frame, index e = i + n j
   std::vector<int> partner_;     // element index of the partner
   std::vector<size_t> pairOf_;   // pair index of each element
   double epsEff0_ = 0.0;         // eps_eff at the design frequency (from lambda_g)
@@ -119,6 +125,7 @@ class VaaSolver : public Solver {
   mutable std::map<double, double> directivityCache_;
   double patternFactor(const Direction& d, double k) const;  // scalar amplitude factor (Cavity)
   double kjEpsEff(double freq_hz) const;
+  std::array<double, 2> worldPattern(const Direction& world, double freq_hz) const;  // world basis
 };
 
 }  // namespace tagforge::em

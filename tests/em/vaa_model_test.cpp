@@ -407,3 +407,41 @@ TEST(VaaHawkeye, SensitivityTable) {
     lastEl = el;
   }
 }
+
+// Placement (a spec's transform): rotating the tag about z by 90 deg moves its response by 90 deg
+// in phi with the same polarization labels; a translation t multiplies the monostatic amplitude
+// by exp(2 j k r . t); tilting the tag by 30 deg about y moves the H-plane response by 30 deg.
+TEST(VaaPlacement, RotationAndTranslation) {
+  const auto p = hawkeye();
+  VaaSolver tag(p);
+  Eigen::Affine3d rz = Eigen::Affine3d::Identity();
+  rz.rotate(Eigen::AngleAxisd(degToRad(90), Vec3::UnitZ()));
+  VaaSolver rotated(p, {}, nullptr, rz);
+  for (auto [th, ph] : {std::pair{0.0, 0.0}, {30.0, 0.0}, {40.0, 30.0}, {55.0, 100.0}})
+    for (Pol pol : kAllPols) {
+      const Complex a = amp(tag, th, ph, pol), b = amp(rotated, th, ph + 90, pol);
+      if (std::abs(a) < 1e-9) continue;
+      expectComplexNear(b, a, 1e-9, std::string("rz 90, pol ") + polName(pol) + " theta " + std::to_string(th) +
+                                        " phi " + std::to_string(ph));
+    }
+  Eigen::Affine3d tr = Eigen::Affine3d::Identity();
+  const Vec3 t(0.01, -0.02, 0.3);
+  tr.translate(t);
+  VaaSolver moved(p, {}, nullptr, tr);
+  const double k = 2 * kPiT * kF0 / kC0;
+  for (auto [th, ph] : {std::pair{0.0, 0.0}, {25.0, 60.0}}) {
+    const Vec3 r = directionVector({degToRad(th), degToRad(ph)});
+    expectComplexNear(amp(moved, th, ph, Pol::HH), amp(tag, th, ph, Pol::HH) * std::exp(Complex(0, 2 * k * r.dot(t))),
+                      1e-9, "translated, theta " + std::to_string(th));
+  }
+  Eigen::Affine3d ry = Eigen::Affine3d::Identity();
+  ry.rotate(Eigen::AngleAxisd(degToRad(30), Vec3::UnitY()));
+  VaaSolver tilted(p, {}, nullptr, ry);
+  // Tag normal now at theta = 30 deg, phi = 0: the xz-plane is still its H-plane (co-pol H).
+  EXPECT_NEAR_REL(sigma(tilted, 30, 0, Pol::HH), sigma(tag, 0, 0, Pol::HH), 1e-9);
+  EXPECT_NEAR_REL(sigma(tilted, 50, 0, Pol::HH), sigma(tag, 20, 0, Pol::HH), 1e-9);
+  EXPECT_NEAR_REL(sigma(tilted, 10, 180, Pol::HH), sigma(tag, 40, 180, Pol::HH), 1e-9);
+  Eigen::Affine3d scaled = Eigen::Affine3d::Identity();
+  scaled.scale(2.0);
+  EXPECT_THROW(VaaSolver(p, {}, nullptr, scaled), std::invalid_argument);
+}
