@@ -16,6 +16,7 @@
 #include "em/po_solver.h"
 #include "em/sbr.h"
 #include "em/sweep.h"
+#include "em/vaa_model.h"
 #include "tagforge/version.h"
 
 namespace tagforge::cli {
@@ -34,10 +35,12 @@ std::vector<double> listFlag(const std::string& flag, const std::string& value, 
 
 Action registerRcs(CLI::App& app) {
   struct Opts {
-    std::string input, output, freq, theta, phi = "0", pol = "VV,HH,VH,HV", method = "sbr", units = "m";
+    std::string input, output, freq, theta, phi = "0", pol = "VV,HH,VH,HV", method = "auto", units = "m";
     std::string bistaticTheta, bistaticPhi;
     double raysPerLambda = 10.0;
     int maxBounces = 10;
+    int modulatorState = 0;
+    bool noStructural = false;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
@@ -48,8 +51,13 @@ Action registerRcs(CLI::App& app) {
   cmd->add_option("--theta", o->theta, "Theta grid in degrees: 45 or 0:90:1 (start:stop:step)")->required();
   cmd->add_option("--phi", o->phi, "Phi grid in degrees (default 0)");
   cmd->add_option("--pol", o->pol, "Polarizations (receive, transmit): VV,HH,VH,HV");
-  cmd->add_option("--method", o->method, "sbr (multi-bounce, default) or po (single bounce)")
-      ->check(CLI::IsMember({"sbr", "po"}));
+  cmd->add_option("--method", o->method,
+                  "auto (default: vaa for a vaa_tag spec, else sbr), sbr (multi-bounce), po (single bounce), "
+                  "vaa (Van Atta antenna mode + SBR structural mode)")
+      ->check(CLI::IsMember({"auto", "sbr", "po", "vaa"}));
+  cmd->add_option("--modulator-state", o->modulatorState, "Van Atta modulator state 0 or 1 (FSK switch)")
+      ->check(CLI::Range(0, 1));
+  cmd->add_flag("--no-structural", o->noStructural, "Van Atta: antenna mode only, without the metal's SBR solution");
   cmd->add_option("--rays-per-lambda", o->raysPerLambda, "SBR ray density at the highest frequency (default 10)")
       ->check(CLI::Range(1.0, 100.0));
   cmd->add_option("--max-bounces", o->maxBounces, "SBR bounce limit (default 10)")->check(CLI::Range(1, 50));
@@ -98,11 +106,24 @@ Action registerRcs(CLI::App& app) {
     const double scale = unitsFlag("--units", defaultUnitsFor(o->input, o->units, unitsOpt->count() > 0));
     Input in = loadInput(o->input, scale);
     const double fmax = *std::max_element(freqs.begin(), freqs.end());
-    std::unique_ptr<Solver> solver;
-    if (o->method == "po") {
+    const geometry::VaaTagParams* vaa = in.spec ? std::get_if<geometry::VaaTagParams>(&in.spec->shape) : nullptr;
+    std::string method = o->method;
+    if (method == "auto") method = vaa ? "vaa" : "sbr";
+    if (method == "vaa" && !vaa)
+      throw InputError(o->input, "/type", "--method vaa needs a vaa_tag spec (the antenna mode comes from its pair table)");
+    std::unique_ptr<Solver> structural, solver;
+    if (method == "po") {
       solver = std::make_unique<PoSolver>(in.surface, PoOptions{299792458.0 / fmax / 4, 0});
     } else {
-      solver = std::make_unique<SbrSolver>(in.surface, SbrOptions{o->raysPerLambda, o->maxBounces, 0});
+      structural = std::make_unique<SbrSolver>(in.surface, SbrOptions{o->raysPerLambda, o->maxBounces, 0});
+      if (method == "vaa") {
+        VaaOptions vo;
+        vo.modulator_state = o->modulatorState;
+        solver = std::make_unique<VaaSolver>(*vaa, vo, o->noStructural ? nullptr : structural.get(),
+                                             in.spec->worldFromShape);
+      } else {
+        solver = std::move(structural);
+      }
     }
     const bool tty = ::isatty(2) && log::level() <= log::Level::Info;
     auto progress = [tty](size_t done, size_t total) {
@@ -117,13 +138,15 @@ Action registerRcs(CLI::App& app) {
     m.tool_version = kVersion;
     m.input = o->input;
     m.input_sha256 = sha256FileHex(o->input);
-    m.rays_per_lambda = o->method == "sbr" ? o->raysPerLambda : 0.0;
-    m.max_bounces = o->method == "sbr" ? o->maxBounces : 1;
-    m.extra = {{"rays", r.stats.rays}, {"ray_bounces", r.stats.ray_bounces}, {"occlusion_rays", r.stats.occlusion_rays},
-               {"triangles", in.surface.numTriangles()}, {"directions", r.directions}};
+    const bool rays = method == "sbr" || (method == "vaa" && !o->noStructural);
+    m.rays_per_lambda = rays ? o->raysPerLambda : 0.0;
+    m.max_bounces = rays ? o->maxBounces : 1;
+    if (method == "vaa") m.extra["modulator_state"] = o->modulatorState;
+    m.extra.update(Json{{"rays", r.stats.rays}, {"ray_bounces", r.stats.ray_bounces}, {"occlusion_rays", r.stats.occlusion_rays},
+               {"triangles", in.surface.numTriangles()}, {"directions", r.directions}});
     writeRcsMap(r.map, o->output);
     log::info("rcs: " + std::to_string(r.directions) + " directions, " + std::to_string(r.stats.rays) +
-              (o->method == "sbr" ? " rays traced" : " facets integrated") + ", " + std::to_string(r.seconds) +
+              (method == "po" ? " facets integrated" : " rays traced") + ", " + std::to_string(r.seconds) +
               " s -> " + o->output);
     if (o->json) {
       Json samples = Json::array();

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <cmath>
+#include <complex>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -283,4 +284,24 @@ TEST_F(Cli, BadSelfIntersectingMeshForSolid) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("error: " + in.string() + ": mesh intersects itself"), std::string::npos) << r.err;
   EXPECT_EQ(outputs({"two.obj"}), std::vector<std::string>{});
+}
+
+TEST_F(Cli, RcsOnVaaTagUsesTheVanAttaModelAndModulatorFlipsIt) {
+  const std::string spec = std::string(TAGFORGE_SOURCE_DIR) + "/examples/hawkeye_vaa_4x4.json";
+  auto hh = [&](const std::string& extra, const std::string& name) {
+    const RunResult r = run("rcs " + spec + " --freq 24.125GHz --theta 30 --phi 0 --pol HH --no-structural -o " +
+                            (dir_ / name).string() + " --json " + extra);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const Json j = Json::parse(r.out);
+    EXPECT_EQ(j["method"], "vaa");
+    return std::complex<double>(j["samples"][0]["s_re"].get<double>(), j["samples"][0]["s_im"].get<double>());
+  };
+  const auto s0 = hh("", "m0.csv"), s1 = hh("--modulator-state 1", "m1.csv");
+  EXPECT_GT(std::norm(s0), 0.0);
+  // State 1 is Hawkeye's 180-degree switch (no insertion loss by default): s1 = -s0.
+  EXPECT_NEAR(std::abs(s1 + s0), 0.0, 1e-9 * std::abs(s0)) << s0 << " vs " << s1;
+  const RunResult bad = run("rcs " + write("tri.json", R"({"type": "trihedral", "a1": 0.02, "a2": 0.02, "a3": 0.02})").string() +
+                            " --freq 79GHz --theta 0 --method vaa -o " + (dir_ / "x.csv").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--method vaa needs a vaa_tag spec"), std::string::npos) << bad.err;
 }

@@ -445,3 +445,22 @@ TEST(VaaPlacement, RotationAndTranslation) {
   scaled.scale(2.0);
   EXPECT_THROW(VaaSolver(p, {}, nullptr, scaled), std::invalid_argument);
 }
+
+// Kirschning-Jansen dispersion: eps_eff rises monotonically from the quasi-static value toward er.
+TEST(VaaLines, KirschningJansenDispersionIsMonotonic) {
+  VaaOptions o;
+  o.dispersion = VaaDispersion::KirschningJansen;
+  VaaSolver s(hawkeye(), o);
+  const auto& p = s.layout().params;
+  const double cal = std::pow(kC0 / (kF0 * p.lambda_g), 2) / s.lineEpsEff(kF0);
+  EXPECT_NEAR_REL(cal, 1.0, 1e-12);
+  double last = 0;
+  for (double f : {0.1e9, 1e9, 10e9, 24.125e9, 50e9, 100e9, 300e9}) {
+    const double e = s.lineEpsEff(f);
+    EXPECT_GT(e, last) << f;
+    last = e;
+  }
+  // Without dispersion eps_eff is the same at every frequency.
+  VaaSolver none(hawkeye());
+  EXPECT_NEAR_REL(none.lineEpsEff(0.1e9), none.lineEpsEff(kF0), 1e-15);
+}
