@@ -35,6 +35,8 @@ configure_file(core/version.h.in ${CMAKE_BINARY_DIR}/generated/tagforge/version.
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(em)
+add_subdirectory(readout)
+add_subdirectory(design)
 add_subdirectory(cli)
 
 if(TAGFORGE_BUILD_TESTS)

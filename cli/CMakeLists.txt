@@ -4,5 +4,6 @@ add_executable(tagforge
   cmd_mesh.cpp
   cmd_info.cpp
   cmd_rcs.cpp
+  cmd_design.cpp
   input.cpp)
-target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em CLI11::CLI11 tagforge::warnings)
+target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design CLI11::CLI11 tagforge::warnings)

@@ -12,5 +12,6 @@ using Action = std::function<int()>;
 Action registerMesh(CLI::App& app);
 Action registerInfo(CLI::App& app);
 Action registerRcs(CLI::App& app);
+Action registerDesign(CLI::App& app);
 
 }  // namespace tagforge::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   actions["mesh"] = cli::registerMesh(app);
   actions["info"] = cli::registerInfo(app);
   actions["rcs"] = cli::registerRcs(app);
+  actions["design"] = cli::registerDesign(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -305,3 +305,46 @@ TEST_F(Cli, RcsOnVaaTagUsesTheVanAttaModelAndModulatorFlipsIt) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--method vaa needs a vaa_tag spec"), std::string::npos) << bad.err;
 }
+
+// ---- design
+
+TEST_F(Cli, DesignWritesTheFolderAndPrintsTheChosenParameters) {
+  const std::string req = std::string(TAGFORGE_SOURCE_DIR) + "/examples/requirements_millisign.json";
+  const fs::path out = dir_ / "design";
+  const RunResult r = run("design " + req + " -o " + out.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  for (const char* k : {"a1_m", "a2_m", "a3_m", "s1", "tilt_deg", "d_x_m", "n_y", "p_y_m", "bits", "footprint_m",
+                        "height_m", "predicted_range_m"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  // a >= 4 lambda at 79 GHz on the 0.1 mm grid; framing bits; the pitch formula's floor.
+  EXPECT_GE(j["a1_m"].get<double>(), 4 * 299792458.0 / 79e9);
+  const std::string bits = j["bits"];
+  EXPECT_EQ(bits.front(), '1');
+  EXPECT_EQ(bits.back(), '1');
+  EXPECT_GE(j["d_x_m"].get<double>(), 0.075 - 1e-12);
+  for (const char* f : {"design.json", "tag.json", "tradeoff.json", "tag_surface.stl", "tag_solid_mm.stl", "tag_rcs.csv",
+                        "tag_rcs.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  // The written spec builds the same tag with the mesh command.
+  const RunResult m = run("info " + (out / "tag.json").string() + " --json");
+  ASSERT_EQ(m.code, 0) << m.err;
+}
+
+TEST_F(Cli, DesignBadRequirementsExit2WithoutOutput) {
+  std::string req;
+  {
+    std::ifstream in(std::string(TAGFORGE_SOURCE_DIR) + "/examples/requirements_millisign.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    req = ss.str();
+  }
+  const Json j = Json::parse(req);
+  Json bad = j;
+  bad["colour"] = "red";
+  const fs::path in = write("req.json", bad.dump());
+  const RunResult r = run("design " + in.string() + " -o " + (dir_ / "out").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("error: " + in.string() + ": /colour: unknown key"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}

@@ -1,0 +1,150 @@
+// Step 4: CRs per '1' bit along y. With sigma_array = n_y^2 sigma_cr (MilliSign Eq. 12, rows in
+// phase: exact at phi = 0, approximate elsewhere) the link budget of readout/radar.h gives
+//   sigma_required = S_min (4 pi)^3 r_max^4 / (P_t G^2 lambda^2),  S_min = k T0 B_n F SNR_min / G_p
+//   n_y = ceil(sqrt(sigma_required / sigma_cr)),  R_max = n_y^(1/2) [P_t G^2 lambda^2 sigma_cr / ((4 pi)^3 S_min)]^(1/4)
+// where sigma_cr is the mounted CR's SBR RCS at the weakest look direction of the required
+// region (grid with both ends included) and G the radar's peak gain (boresight on the tag:
+// documented assumption, the UAV searches with the tag in its beam). An SBR run of a one-bit
+// tag (bits "1", n_y rows at p_y, with its base plate) at that direction checks the n_y^2 law;
+// both numbers (and the ranges and SNRs they give) are reported.
+//
+// | option      | unit | default | valid range |
+// |-------------|------|---------|-------------|
+// | theta_step  | rad  | 5 deg   | > 0         |
+// | phi_step    | rad  | 5 deg   | > 0         |
+// | pol         | -    | VV      | VV, HH      |
+// | max_n_y     | -    | 64      | >= 1        |
+// | verify_sbr  | -    | true    |             |
+// | sbr         | -    | SbrOptions defaults | em/sbr.h |
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "design/steps.h"
+#include "em/sweep.h"
+#include "geometry/generators.h"
+
+namespace tagforge::design {
+
+namespace {
+std::vector<double> gridIncl(double lo, double hi, double step) {
+  std::vector<double> g;
+  if (hi - lo <= 1e-12) return {lo};
+  const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / step - 1e-9)));
+  for (int i = 0; i <= n; ++i) g.push_back(lo + (hi - lo) * i / n);
+  return g;
+}
+}  // namespace
+
+double crWorstRcs(double a1, double a2, double a3, double tilt, double freq_hz, const ReadRegion& region,
+                  const ArraySizeOptions& opt, double* theta_worst, double* phi_worst, em::RcsMap* map) {
+  geometry::CrArrayParams p;
+  p.bits = "1";
+  p.a1 = a1;
+  p.a2 = a2;
+  p.a3 = a3;
+  p.tilt = tilt;
+  const geometry::Mesh m = geometry::makeTrihedral({a1, a2, a3, geometry::TrihedralFaces::Triangular})
+                               .transformed(geometry::tagFromCr(p, 0, 0));
+  const em::SbrSolver solver(m, opt.sbr);
+  em::SweepSpec sw;
+  sw.freqs_hz = {freq_hz};
+  sw.theta = gridIncl(region.theta_min, region.theta_max, opt.theta_step);
+  sw.phi = gridIncl(region.phi_min, region.phi_max, opt.phi_step);
+  sw.pols = {opt.pol};
+  const em::SweepResult r = em::runSweep(solver, sw);
+  double worst = std::numeric_limits<double>::infinity();
+  for (size_t t = 0; t < sw.theta.size(); ++t)
+    for (size_t q = 0; q < sw.phi.size(); ++q) {
+      const double s = std::norm(r.map.at(0, t, q, 0));
+      if (s < worst) {
+        worst = s;
+        if (theta_worst) *theta_worst = sw.theta[t];
+        if (phi_worst) *phi_worst = sw.phi[q];
+      }
+    }
+  if (map) *map = r.map;
+  return worst;
+}
+
+ArraySizeResult arrayRowsFromLaw(const readout::RadarParams& radar, double sigma_cr_m2, double r_max_m,
+                                 double snr_threshold, double gain, int max_n_y) {
+  TF_CHECK_GT(sigma_cr_m2, 0.0);
+  TF_CHECK_GE(max_n_y, 1);
+  ArraySizeResult r;
+  r.sigma_cr_m2 = sigma_cr_m2;
+  r.gain = gain;
+  r.sigma_required_m2 = readout::requiredRcs(radar, r_max_m, snr_threshold, gain, gain);
+  r.n_y_exact = std::sqrt(r.sigma_required_m2 / sigma_cr_m2);
+  r.n_y = static_cast<int>(std::clamp(std::ceil(r.n_y_exact - 1e-9), 1.0, static_cast<double>(max_n_y)));
+  r.sigma_array_law_m2 = double(r.n_y) * r.n_y * sigma_cr_m2;
+  r.range_law_m = readout::maxRange(radar, r.sigma_array_law_m2, snr_threshold, gain, gain);
+  r.snr_law_db = readout::toDb(readout::snr(radar, r.sigma_array_law_m2, r_max_m, gain, gain));
+  return r;
+}
+
+ArraySizeResult chooseArraySize(const Requirements& req, double a1, double a2, double a3, double tilt, double p_y,
+                                double d_x, const ArraySizeOptions& opt) {
+  const readout::RadarParams& radar = req.radar;
+  double thetaWorst = 0, phiWorst = 0;
+  em::RcsMap regionMap;
+  const double sigmaCr =
+      crWorstRcs(a1, a2, a3, tilt, radar.center_freq_hz, req.region, opt, &thetaWorst, &phiWorst, &regionMap);
+  const double rmax = req.region.max_range;
+  ArraySizeResult r = arrayRowsFromLaw(radar, sigmaCr, rmax, req.snr_threshold, radar.antenna.peak_gain, opt.max_n_y);
+  r.theta_worst = thetaWorst;
+  r.phi_worst = phiWorst;
+  r.cr_region_map = std::move(regionMap);
+  char buf[700];
+  std::snprintf(buf, sizeof buf,
+                "reach %.3g m at SNR %.1f dB: sigma_required %.2f dBsm; CR's weakest look direction in the region "
+                "theta %.1f deg, phi %.1f deg: sigma_cr %.2f dBsm (SBR); n_y = ceil(sqrt(%.4g / %.4g)) = "
+                "ceil(%.3f) = %d; n_y^2 law: %.2f dBsm, range %.2f m, SNR at %.3g m %.1f dB (MilliSign Eq. 12)",
+                rmax, readout::toDb(req.snr_threshold), readout::toDb(r.sigma_required_m2), radToDeg(r.theta_worst),
+                radToDeg(r.phi_worst), readout::toDb(r.sigma_cr_m2), r.sigma_required_m2, r.sigma_cr_m2, r.n_y_exact,
+                r.n_y, readout::toDb(r.sigma_array_law_m2), r.range_law_m, rmax, r.snr_law_db);
+  r.reason = buf;
+  if (r.n_y_exact > opt.max_n_y) r.reason += "; CAPPED at max_n_y = " + std::to_string(opt.max_n_y);
+  if (opt.verify_sbr) {
+    geometry::CrArrayParams p;
+    p.bits = "1";
+    p.d_x = d_x;
+    p.n_y = r.n_y;
+    p.p_y = p_y;
+    p.a1 = a1;
+    p.a2 = a2;
+    p.a3 = a3;
+    p.tilt = tilt;
+    p.base_thickness = req.fabrication.base_thickness;
+    p.margin = req.fabrication.margin;
+    const em::SbrSolver solver(geometry::makeCrArrayTag(p), opt.sbr);
+    const auto amp = solver.solve({r.theta_worst, r.phi_worst}, std::nullopt, {radar.center_freq_hz});
+    r.sigma_array_sbr_m2 = std::norm(amp[0][opt.pol]);
+    r.sbr_checked = true;
+    r.range_sbr_m = readout::maxRange(radar, r.sigma_array_sbr_m2, req.snr_threshold, r.gain, r.gain);
+    r.snr_sbr_db = readout::toDb(readout::snr(radar, r.sigma_array_sbr_m2, rmax, r.gain, r.gain));
+    const auto amp0 = solver.solve({r.theta_worst, 0.0}, std::nullopt, {radar.center_freq_hz});
+    r.sigma_array_sbr_phi0_m2 = std::norm(amp0[0][opt.pol]);
+    r.range_sbr_phi0_m = readout::maxRange(radar, r.sigma_array_sbr_phi0_m2, req.snr_threshold, r.gain, r.gain);
+    const Eigen::AlignedBox3d cr = mountedCrBox(a1, a2, a3, tilt);
+    const double extentY = (r.n_y - 1) * p_y + (cr.max().y() - cr.min().y());
+    r.far_field_m = 2 * extentY * extentY / radar.wavelength();
+    std::snprintf(buf, sizeof buf,
+                  "; SBR of the one-bit tag with %d rows at p_y %.1f mm there: %.2f dBsm (%+.2f dB vs the n_y^2 law), "
+                  "range %.2f m, SNR at %.3g m %.1f dB",
+                  r.n_y, p_y * 1e3, readout::toDb(r.sigma_array_sbr_m2),
+                  readout::toDb(r.sigma_array_sbr_m2 / r.sigma_array_law_m2), r.range_sbr_m, rmax, r.snr_sbr_db);
+    r.reason += buf;
+    std::snprintf(buf, sizeof buf,
+                  "; at phi = 0 (rows in phase, the law's own case): %.2f dBsm (%+.2f dB vs the law), range %.2f m; "
+                  "far-field distance of the rows 2 D^2 / lambda = %.1f m%s",
+                  readout::toDb(r.sigma_array_sbr_phi0_m2), readout::toDb(r.sigma_array_sbr_phi0_m2 / r.sigma_array_law_m2),
+                  r.range_sbr_phi0_m, r.far_field_m,
+                  r.far_field_m > rmax ? " (beyond max_range: the far-field RCS is a conservative model there)" : "");
+    r.reason += buf;
+  }
+  return r;
+}
+
+}  // namespace tagforge::design
