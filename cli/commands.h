@@ -13,5 +13,6 @@ Action registerMesh(CLI::App& app);
 Action registerInfo(CLI::App& app);
 Action registerRcs(CLI::App& app);
 Action registerDesign(CLI::App& app);
+Action registerCompare(CLI::App& app);
 
 }  // namespace tagforge::cli

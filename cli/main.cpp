@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   actions["info"] = cli::registerInfo(app);
   actions["rcs"] = cli::registerRcs(app);
   actions["design"] = cli::registerDesign(app);
+  actions["compare"] = cli::registerCompare(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

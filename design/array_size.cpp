@@ -39,15 +39,7 @@ std::vector<double> gridIncl(double lo, double hi, double step) {
 
 double crWorstRcs(double a1, double a2, double a3, double tilt, double freq_hz, const ReadRegion& region,
                   const ArraySizeOptions& opt, double* theta_worst, double* phi_worst, em::RcsMap* map) {
-  geometry::CrArrayParams p;
-  p.bits = "1";
-  p.a1 = a1;
-  p.a2 = a2;
-  p.a3 = a3;
-  p.tilt = tilt;
-  const geometry::Mesh m = geometry::makeTrihedral({a1, a2, a3, geometry::TrihedralFaces::Triangular})
-                               .transformed(geometry::tagFromCr(p, 0, 0));
-  const em::SbrSolver solver(m, opt.sbr);
+  const em::SbrSolver solver(geometry::makeMountedCr(a1, a2, a3, tilt), opt.sbr);
   em::SweepSpec sw;
   sw.freqs_hz = {freq_hz};
   sw.theta = gridIncl(region.theta_min, region.theta_max, opt.theta_step);

@@ -26,15 +26,7 @@ double roundUpToGrid(double v, double grid) {
 }
 
 Eigen::AlignedBox3d mountedCrBox(double a1, double a2, double a3, double tilt) {
-  geometry::CrArrayParams p;
-  p.bits = "1";
-  p.a1 = a1;
-  p.a2 = a2;
-  p.a3 = a3;
-  p.tilt = tilt;
-  return geometry::makeTrihedral(geometry::TrihedralParams{a1, a2, a3, geometry::TrihedralFaces::Triangular})
-      .transformed(geometry::tagFromCr(p, 0, 0))
-      .bbox();
+  return geometry::makeMountedCr(a1, a2, a3, tilt).bbox();
 }
 
 std::vector<CrSizePoint> rcsVersusEdge(double freq_hz, const std::vector<double>& a_over_lambda,

@@ -36,16 +36,6 @@
 namespace tagforge::design {
 
 namespace {
-geometry::Mesh mountedCr(double a1, double a2, double a3, double tilt) {
-  geometry::CrArrayParams p;
-  p.bits = "1";
-  p.a1 = a1;
-  p.a2 = a2;
-  p.a3 = a3;
-  p.tilt = tilt;
-  return geometry::makeTrihedral({a1, a2, a3, geometry::TrihedralFaces::Triangular})
-      .transformed(geometry::tagFromCr(p, 0, 0));
-}
 
 double dbsm(const em::Complex& s) { return 10.0 * std::log10(std::max(std::norm(s), 1e-30)); }
 
@@ -61,7 +51,7 @@ OperatingRange operatingRange(double a, double s1, double tilt, double freq_hz, 
                               std::vector<double>* theta_grid, std::vector<double>* phi_grid) {
   TF_CHECK_GT(opt.theta_step, 0.0);
   TF_CHECK_GT(opt.phi_step, 0.0);
-  const geometry::Mesh m = mountedCr(a, a, s1 * a, tilt);
+  const geometry::Mesh m = geometry::makeMountedCr(a, a, s1 * a, tilt);
   const em::SbrSolver solver(m, opt.sbr);
   OperatingRange out;
   out.s1 = s1;

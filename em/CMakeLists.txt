@@ -6,6 +6,8 @@ add_library(tagforge_em
   sbr.cpp
   po_solver.cpp
   sweep.cpp
+  vaa_linear.cpp
+  compare.cpp
   vaa_model.cpp)
 add_library(tagforge::em ALIAS tagforge_em)
 target_link_libraries(tagforge_em PUBLIC tagforge::geometry tagforge::core Eigen3::Eigen

@@ -34,12 +34,15 @@ TrihedralParams trihedralOf(const CrArrayParams& p) {
 }
 
 // Extent of one CR (bit 0, row at y = 0) in the tag frame.
-Eigen::AlignedBox3d crBox(const CrArrayParams& p) {
-  CrArrayParams q = p;
-  q.n_y = 1;
-  return makeTrihedral(trihedralOf(q)).transformed(tagFromCr(q, 0, 0)).bbox();
-}
+Eigen::AlignedBox3d crBox(const CrArrayParams& p) { return makeMountedCr(p.a1, p.a2, p.a3, p.tilt, p.faces).bbox(); }
 }  // namespace
+
+Mesh makeMountedCr(double a1, double a2, double a3, double tilt, TrihedralFaces faces) {
+  CrArrayParams q;
+  q.n_y = 1;
+  q.tilt = tilt;
+  return makeTrihedral(TrihedralParams{a1, a2, a3, faces}).transformed(tagFromCr(q, 0, 0));
+}
 
 Eigen::Affine3d tagFromCr(const CrArrayParams& p, int bit, int row) {
   // Columns: images of the canonical edges x (a1), y (a2), z (a3). det = +1 (a rotation).

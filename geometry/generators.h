@@ -90,6 +90,9 @@ CrArrayParams parseCrArray(ObjectReader& r);
 // as CONVENTIONS' CR mounting prescribes.
 Eigen::Affine3d tagFromCr(const CrArrayParams& p, int bit, int row);
 double rowOffset(const CrArrayParams& p, int row);  // y of row k (rows centred on y = 0)
+// One CR mounted as in the tag (corner at the origin, CONVENTIONS' mounting and tilt); the
+// bit/row layout fields of p are not used.
+Mesh makeMountedCr(double a1, double a2, double a3, double tilt, TrihedralFaces faces = TrihedralFaces::Triangular);
 Eigen::AlignedBox3d crArrayFootprint(const CrArrayParams& p);  // base plate extent (z in [-t, 0])
 int crCount(const CrArrayParams& p);
 Mesh makeCrArrayTag(const CrArrayParams& p);

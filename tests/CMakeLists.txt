@@ -32,6 +32,8 @@ add_executable(tagforge_tests_em
   em/po_solver_test.cpp
   em/fastmath_test.cpp
   em/sha256_test.cpp
+  em/vaa_linear_test.cpp
+  em/compare_test.cpp
   em/vaa_model_test.cpp)
 target_link_libraries(tagforge_tests_em PRIVATE tagforge::em GTest::gtest_main tagforge::warnings)
 target_include_directories(tagforge_tests_em PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

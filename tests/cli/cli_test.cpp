@@ -7,6 +7,7 @@
 #include <cmath>
 #include <complex>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -347,4 +348,24 @@ TEST_F(Cli, DesignBadRequirementsExit2WithoutOutput) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("error: " + in.string() + ": /colour: unknown key"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// ---- compare
+
+TEST_F(Cli, CompareReportsThreeTargetsAndWritesMaps) {
+  const fs::path out = dir_ / "cmp";
+  const RunResult r = run("compare --theta-step 5 --phi-step 5 -o " + out.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  ASSERT_EQ(j["targets"].size(), 3u);
+  std::map<std::string, Json> by;
+  for (const auto& t : j["targets"]) by[t["name"]] = t;
+  ASSERT_TRUE(by.count("cr-millisign") && by.count("cr-conventional") && by.count("vaa-linear"));
+  // MilliSign Fig. 3: the elongated CR reaches larger theta; the Van Atta array is narrowest in phi.
+  EXPECT_GT(by["cr-millisign"]["theta_range_deg"][1].get<double>(), by["cr-conventional"]["theta_range_deg"][1].get<double>());
+  const auto phiWidth = [](const Json& t) { return t["phi_range_deg"][1].get<double>() - t["phi_range_deg"][0].get<double>(); };
+  EXPECT_LT(phiWidth(by["vaa-linear"]), phiWidth(by["cr-millisign"]));
+  EXPECT_FALSE(fs::is_empty(out));
+  const RunResult bad = run("compare --area 5furlong2");
+  EXPECT_EQ(bad.code, 2) << bad.err;
 }
