@@ -6,5 +6,6 @@ add_executable(tagforge
   cmd_rcs.cpp
   cmd_design.cpp
   cmd_compare.cpp
+  cmd_check.cpp
   input.cpp)
 target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design CLI11::CLI11 tagforge::warnings)

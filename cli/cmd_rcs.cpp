@@ -158,7 +158,7 @@ Action registerRcs(CLI::App& app) {
               const double sig = std::norm(s);
               samples.push_back({{"freq_hz", m.frequencies_hz[fi]}, {"theta_deg", m.theta_deg[ti]},
                                  {"phi_deg", m.phi_deg[pi]}, {"pol", polName(m.pols[k])}, {"rcs_m2", sig},
-                                 {"rcs_dbsm", sig > 0 ? 10 * std::log10(sig) : -300.0}, {"s_re", s.real()},
+                                 {"rcs_dbsm", sig > 0 ? std::max(10 * std::log10(sig), -300.0) : -300.0}, {"s_re", s.real()},
                                  {"s_im", s.imag()}});
             }
       printJson({{"samples", samples}, {"directions", r.directions}, {"rays", r.stats.rays},

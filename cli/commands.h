@@ -14,5 +14,6 @@ Action registerInfo(CLI::App& app);
 Action registerRcs(CLI::App& app);
 Action registerDesign(CLI::App& app);
 Action registerCompare(CLI::App& app);
+Action registerCheck(CLI::App& app);
 
 }  // namespace tagforge::cli

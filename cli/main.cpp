@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   actions["rcs"] = cli::registerRcs(app);
   actions["design"] = cli::registerDesign(app);
   actions["compare"] = cli::registerCompare(app);
+  actions["check"] = cli::registerCheck(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -44,7 +44,8 @@ add_executable(tagforge_tests_design
   design/radar_test.cpp
   design/requirements_test.cpp
   design/steps_test.cpp
-  design/design_test.cpp)
+  design/design_test.cpp
+  design/rules_test.cpp)
 target_link_libraries(tagforge_tests_design PRIVATE tagforge::design GTest::gtest_main tagforge::warnings)
 target_include_directories(tagforge_tests_design PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(tagforge_tests_design PRIVATE TAGFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

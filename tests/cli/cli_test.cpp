@@ -8,6 +8,7 @@
 #include <complex>
 #include <fstream>
 #include <map>
+#include <set>
 #include <random>
 #include <sstream>
 
@@ -368,4 +369,37 @@ TEST_F(Cli, CompareReportsThreeTargetsAndWritesMaps) {
   EXPECT_FALSE(fs::is_empty(out));
   const RunResult bad = run("compare --area 5furlong2");
   EXPECT_EQ(bad.code, 2) << bad.err;
+}
+
+// ---- check
+
+TEST_F(Cli, CheckPassingAndFailingDesignsExitCodesJsonAndJunit) {
+  const std::string src = TAGFORGE_SOURCE_DIR;
+  const fs::path junit = dir_ / "rules.xml";
+  RunResult r = run("check " + src + "/examples/design_pass.json --json --junit " + junit.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  Json j = Json::parse(r.out);
+  EXPECT_EQ(j["pass"], true);
+  ASSERT_GE(j["rules"].size(), 8u);
+  for (const auto& rule : j["rules"])
+    for (const char* k : {"id", "pass", "value", "limit", "message"}) EXPECT_TRUE(rule.contains(k)) << k;
+  const std::string xml = slurp(junit);
+  EXPECT_NE(xml.find("<testsuite"), std::string::npos);
+  EXPECT_NE(xml.find("failures=\"0\""), std::string::npos) << xml.substr(0, 300);
+
+  r = run("check " + src + "/examples/design_fail.json --json");
+  EXPECT_EQ(r.code, 1) << r.err;
+  j = Json::parse(r.out);
+  EXPECT_EQ(j["pass"], false);
+  std::set<std::string> failed;
+  for (const auto& rule : j["rules"])
+    if (!rule["pass"].get<bool>()) failed.insert(rule["id"].get<std::string>());
+  EXPECT_TRUE(failed.count("pitch")) << r.err;
+  EXPECT_TRUE(failed.count("framing")) << r.err;
+
+  r = run("check " + (dir_ / "missing.json").string());
+  EXPECT_EQ(r.code, 2);
+  r = run("check " + src + "/examples/design_pass.json --junit " + (dir_ / "no" / "such" / "r.xml").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("the folder for the JUnit file does not exist"), std::string::npos) << r.err;
 }
