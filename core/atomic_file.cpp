@@ -16,8 +16,14 @@ AtomicFile::AtomicFile(std::string finalPath) : final_(std::move(finalPath)) {
   namespace fs = std::filesystem;
   const fs::path p(final_);
   // Keep the extension last: exporters such as assimp pick the format from it.
-  const std::string name = "." + p.stem().string() + ".tmp" + std::to_string(::getpid()) + "_" +
-                           std::to_string(counter++) + p.extension().string();
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on `"." + std::string(...)`.
+  std::string name(1, '.');
+  name += p.stem().string();
+  name += ".tmp";
+  name += std::to_string(::getpid());
+  name += '_';
+  name += std::to_string(counter++);
+  name += p.extension().string();
   temp_ = (p.parent_path() / name).string();
 }
 
