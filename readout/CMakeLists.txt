@@ -1,4 +1,12 @@
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(nanoflann REQUIRED)
+
 add_library(tagforge_readout
-  radar.cpp)
+  radar.cpp
+  rootmusic.cpp
+  range_fft.cpp
+  dbscan.cpp)
 add_library(tagforge::readout ALIAS tagforge_readout)
-target_link_libraries(tagforge_readout PUBLIC tagforge::core PRIVATE tagforge::warnings)
+target_link_libraries(tagforge_readout PUBLIC tagforge::core Eigen3::Eigen
+  PRIVATE tagforge::warnings PkgConfig::FFTW3 nanoflann::nanoflann OpenMP::OpenMP_CXX)

@@ -1,0 +1,1 @@
+#include "readout/range_fft.h"
