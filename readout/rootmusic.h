@@ -54,7 +54,9 @@ Eigen::MatrixXcd autocorrelation(const IfCube& cube, int order, bool forward_bac
 int subspaceSize(const Eigen::VectorXd& eigenvalues_desc, int snapshots, SubspaceRule rule, int max_size);
 
 struct RootMusicResult {
-  std::vector<std::complex<double>> roots;  // inside the unit circle, |z| >= min_radius, closest first
+  // Inside the unit circle, |z| >= min_radius, closest first: the (at most) p roots of Q closest
+  // to the unit circle (Root-MUSIC's estimate; the other roots with |z| >= min_radius are dropped).
+  std::vector<std::complex<double>> roots;
   int signal_size = 0;                      // p
   Eigen::VectorXd eigenvalues;              // of R, descending
 };
@@ -71,5 +73,24 @@ std::vector<SpectralPoint> fitAmplitudes(const IfCube& cube, const std::vector<s
 // The whole engine: autocorrelation, roots, amplitudes.
 std::vector<SpectralPoint> rootMusicPoints(const IfCube& cube, const RootMusicParams& params,
                                            RootMusicResult* detail = nullptr);
+
+// --- Stages, exposed for tests and benchmarks ---------------------------------------------------
+
+// Reference for autocorrelation(): the stacked Hankel matrix X (M x S K) and R = X X^H / (S K) by
+// a self-adjoint rank update (O(M^2 S K); autocorrelation() is O(M K S + M^2 S)).
+Eigen::MatrixXcd autocorrelationDirect(const IfCube& cube, int order, bool forward_backward);
+
+// Coefficients a[0 .. 2(M-1)] of P(z) = z^(M-1) Q(z) (a[k] multiplies z^k) from the eigenvectors of
+// R in ascending eigenvalue order (columns) and the signal-subspace size p: a[M-1+d] = q_d, the sum
+// of the d-th diagonal of E_n E_n^H, a[M-1-d] = conj(q_d).
+std::vector<std::complex<double>> noisePolynomial(const Eigen::MatrixXcd& eigenvectors_asc, int signal_size);
+
+// Roots of P with min_radius <= |z| <= 1, closest to the circle first: all roots from the
+// companion matrix (reference) ...
+std::vector<std::complex<double>> companionRoots(const std::vector<std::complex<double>>& a, double min_radius);
+// ... or only those near the circle (see rootmusic.cpp); *fell_back is set when the
+// argument-principle count check failed and the companion result was returned instead.
+std::vector<std::complex<double>> nearCircleRoots(const std::vector<std::complex<double>>& a, double min_radius,
+                                                  bool* fell_back = nullptr);
 
 }  // namespace tagforge::readout
