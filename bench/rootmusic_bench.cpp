@@ -53,6 +53,7 @@ const Stages& stages() {
     st.V = es.eigenvectors();
     st.poly = tr::noisePolynomial(st.V, kTones);
     st.roots = tr::nearCircleRoots(st.poly, 0.9);
+    st.roots.resize(kTones);  // the p closest to the circle, as rootMusic() keeps
     st.snapshots = 12 * (256 - kOrder + 1);
     return st;
   }();
@@ -90,6 +91,28 @@ void BM_RootMusic_EigenvaluesOnly(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_RootMusic_EigenvaluesOnly)->Unit(benchmark::kMillisecond);
+
+// rootMusic(R): tridiagonalisation + tridiagonal QR eigenvalues + MDL + inverse-iteration signal
+// subspace + polynomial + NearCircle rooting (the eigen stage as used = this - PolynomialNearCircle).
+void BM_RootMusic_RootMusicFromR(benchmark::State& state) {
+  const auto& st = stages();
+  tr::RootMusicParams p;
+  for (auto _ : state) benchmark::DoNotOptimize(tr::rootMusic(st.R, st.snapshots, p));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RootMusic_RootMusicFromR)->Unit(benchmark::kMillisecond);
+
+void BM_RootMusic_TridiagonalEigenvalues(benchmark::State& state) {
+  const auto& st = stages();
+  for (auto _ : state) {
+    const Eigen::Tridiagonalization<Eigen::MatrixXcd> tri(st.R);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
+    es.computeFromTridiagonal(tri.diagonal(), tri.subDiagonal(), Eigen::EigenvaluesOnly);
+    benchmark::DoNotOptimize(es.eigenvalues().data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RootMusic_TridiagonalEigenvalues)->Unit(benchmark::kMillisecond);
 
 void BM_RootMusic_PolynomialNearCircle(benchmark::State& state) {
   const auto& st = stages();

@@ -60,14 +60,20 @@ void checkOrder(const IfCube& cube, int order) {
                                 std::to_string(cube.samples - 1) + ", got " + std::to_string(order));
 }
 
+// Complex multiply without the C99 Annex G inf/nan recovery (__muldc3) that GCC emits for
+// std::complex operator* without -ffast-math; operands here are always finite.
+inline cd cmul(cd a, cd b) {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+
 // Horner evaluation of P and P' (coefficients a[0..n], a[k] multiplies z^k).
 inline void horner(const std::vector<cd>& a, cd z, cd& p, cd& dp) {
   const std::size_t n = a.size() - 1;
   p = a[n];
   dp = cd(0.0, 0.0);
   for (std::size_t k = n; k-- > 0;) {
-    dp = dp * z + p;
-    p = p * z + a[k];
+    dp = cmul(dp, z) + p;
+    p = cmul(p, z) + a[k];
   }
 }
 
@@ -138,11 +144,26 @@ Eigen::MatrixXcd autocorrelation(const IfCube& cube, int order, bool forward_bac
     H.col(s) = Eigen::Map<const Eigen::VectorXcd>(x, M - 1);
     T.col(s) = Eigen::Map<const Eigen::VectorXcd>(x + K, M - 1);
   }
-  Eigen::MatrixXcd D(M - 1, M - 1);
-  D.noalias() = T * T.adjoint();
-  D.noalias() -= H * H.adjoint();
-  for (Index j = 1; j < M; ++j)
-    for (Index i = 1; i <= j; ++i) R(i, j) = R(i - 1, j - 1) + D(i - 1, j - 1);
+  // Only the upper triangle of D is needed; explicit real arithmetic (tiny inner dimension S, and
+  // no OpenMP-parallel GEMM inside this engine).
+  const Eigen::MatrixXcd Tt = T.transpose(), Ht = H.transpose();  // S x (M-1): rows contiguous per i
+  for (Index j = 1; j < M; ++j) {
+    const cd* tj = Tt.data() + (j - 1) * S;
+    const cd* hj = Ht.data() + (j - 1) * S;
+    for (Index i = 1; i <= j; ++i) {
+      const cd* ti = Tt.data() + (i - 1) * S;
+      const cd* hi = Ht.data() + (i - 1) * S;
+      double re = 0.0, im = 0.0;
+      for (int s = 0; s < S; ++s) {
+        // ti * conj(tj) - hi * conj(hj)
+        re += ti[s].real() * tj[s].real() + ti[s].imag() * tj[s].imag() - hi[s].real() * hj[s].real() -
+              hi[s].imag() * hj[s].imag();
+        im += ti[s].imag() * tj[s].real() - ti[s].real() * tj[s].imag() - hi[s].imag() * hj[s].real() +
+              hi[s].real() * hj[s].imag();
+      }
+      R(i, j) = R(i - 1, j - 1) + cd(re, im);
+    }
+  }
   for (Index j = 0; j < M; ++j) {
     R(j, j) = cd(R(j, j).real(), 0.0);
     for (Index i = j + 1; i < M; ++i) R(i, j) = std::conj(R(j, i));
@@ -325,7 +346,7 @@ std::vector<cd> nearCircleRoots(const std::vector<cd>& a, double min_radius, boo
         reliable = false;
         return 0;
       }
-      const double d = std::arg(v / u);
+      const double d = std::arg(cmul(v, std::conj(u)));
       total += d;
       maxd = std::max(maxd, std::abs(d));
     }
@@ -415,6 +436,123 @@ std::vector<cd> nearCircleRoots(const std::vector<cd>& a, double min_radius, boo
   return out;
 }
 
+// Tridiagonal LU with partial pivoting (as LAPACK dgttrf/dgtts2) of T - sigma I, solved in place.
+namespace {
+struct TridiagLu {
+  std::vector<double> d, du, du2, dl;
+  std::vector<char> swapped;
+  TridiagLu(const Eigen::VectorXd& diag, const Eigen::VectorXd& sub, double sigma, double tiny) {
+    const std::size_t n = std::size_t(diag.size());
+    d.resize(n);
+    du.assign(n, 0.0);
+    du2.assign(n, 0.0);
+    dl.assign(n, 0.0);
+    swapped.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) d[i] = diag(Eigen::Index(i)) - sigma;
+    for (std::size_t i = 0; i + 1 < n; ++i) du[i] = dl[i] = sub(Eigen::Index(i));
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      if (std::abs(d[i]) >= std::abs(dl[i])) {
+        if (d[i] == 0.0) d[i] = tiny;
+        const double f = dl[i] / d[i];
+        dl[i] = f;
+        d[i + 1] -= f * du[i];
+      } else {
+        const double f = d[i] / dl[i];
+        d[i] = dl[i];
+        dl[i] = f;
+        const double t = du[i];
+        du[i] = d[i + 1];
+        d[i + 1] = t - f * d[i + 1];
+        if (i + 2 < n) {
+          du2[i] = du[i + 1];
+          du[i + 1] = -f * du[i + 1];
+        }
+        swapped[i] = 1;
+      }
+    }
+    if (d[n - 1] == 0.0) d[n - 1] = tiny;
+    for (double& v : d)
+      if (std::abs(v) < tiny) v = v < 0.0 ? -tiny : tiny;
+  }
+  void solve(Eigen::VectorXd& x) const {
+    const std::size_t n = d.size();
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      const Eigen::Index k = Eigen::Index(i);
+      if (!swapped[i]) {
+        x(k + 1) -= dl[i] * x(k);
+      } else {
+        const double t = x(k);
+        x(k) = x(k + 1);
+        x(k + 1) = t - dl[i] * x(k);
+      }
+    }
+    for (std::size_t i = n; i-- > 0;) {
+      const Eigen::Index k = Eigen::Index(i);
+      double v = x(k);
+      if (i + 1 < n) v -= du[i] * x(k + 1);
+      if (i + 2 < n) v -= du2[i] * x(k + 2);
+      x(k) = v / d[i];
+    }
+  }
+};
+}  // namespace
+
+// Eigenvectors of R for the p largest eigenvalues as an M x p matrix in ascending order, or all M
+// eigenvectors (ascending) from the full solver (both are layouts noisePolynomial() accepts). When p <= M / 4: inverse
+// iteration on T (3 sweeps, each vector orthogonalised against the ones already found, which keeps
+// clustered signal eigenvalues correct), back-transformed by Q; the residual ||T y - lambda y|| is
+// checked and the full Hermitian eigen-solver is used if it is not at rounding level (and always
+// when p > M / 4).
+static Eigen::MatrixXcd subspaceBasis(const Eigen::Tridiagonalization<Eigen::MatrixXcd>& tri, const Eigen::VectorXd& diag,
+                               const Eigen::VectorXd& sub, const Eigen::VectorXd& eig_desc, const Eigen::MatrixXcd& R,
+                               int p) {
+  const Eigen::Index M = diag.size();
+  if (4 * p <= M) {
+    const double tnorm = std::max(std::abs(eig_desc(0)), std::abs(eig_desc(M - 1)));
+    const double eps = std::numeric_limits<double>::epsilon();
+    const double tiny = std::max(eps * tnorm, std::numeric_limits<double>::min());
+    Eigen::MatrixXd Y(M, p);
+    bool ok = tnorm > 0.0;
+    for (int j = 0; j < p && ok; ++j) {
+      const double lam = eig_desc(j);
+      const TridiagLu lu(diag, sub, lam, tiny);
+      Eigen::VectorXd y(M);
+      for (Eigen::Index i = 0; i < M; ++i) y(i) = 1.0 + 0.5 * std::sin(0.7 * double(i + 1) * double(j + 1) + 0.3);
+      for (int sweep = 0; sweep < 3; ++sweep) {
+        lu.solve(y);
+        for (int q = 0; q < j; ++q) y -= Y.col(q).dot(y) * Y.col(q);
+        const double nrm = y.norm();
+        if (!(nrm > 0.0) || !std::isfinite(nrm)) {
+          ok = false;
+          break;
+        }
+        y /= nrm;
+      }
+      if (!ok) break;
+      // Residual of T y - lam y.
+      double res2 = 0.0;
+      for (Eigen::Index i = 0; i < M; ++i) {
+        double v = (diag(i) - lam) * y(i);
+        if (i > 0) v += sub(i - 1) * y(i - 1);
+        if (i + 1 < M) v += sub(i) * y(i + 1);
+        res2 += v * v;
+      }
+      if (std::sqrt(res2) > 1e3 * double(M) * eps * tnorm) ok = false;
+      Y.col(j) = y;
+    }
+    if (ok) {
+      // Ascending order: column p-1-j holds eigenvalue j (descending).
+      Eigen::MatrixXcd Yc(M, p);
+      for (int j = 0; j < p; ++j) Yc.col(p - 1 - j) = Y.col(j).cast<cd>();
+      tri.matrixQ().applyThisOnTheLeft(Yc);
+      return Yc;
+    }
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> es(R, Eigen::ComputeEigenvectors);
+  if (es.info() != Eigen::Success) throw std::runtime_error("rootMusic: eigen-decomposition failed");
+  return es.eigenvectors();
+}
+
 static void validateParams(const RootMusicParams& params, int M) {
   if (params.subspace == SubspaceRule::Fixed && (params.signal_size < 1 || params.signal_size > M - 1))
     throw std::invalid_argument("rootmusic: signal_size must be in 1 .. order - 1 = " + std::to_string(M - 1) +
@@ -437,16 +575,22 @@ RootMusicResult rootMusic(const Eigen::MatrixXcd& R, int snapshots, const RootMu
   validateParams(params, M);
   if (snapshots < 1) throw std::invalid_argument("rootMusic: snapshots must be >= 1, got " + std::to_string(snapshots));
 
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> es(R, Eigen::ComputeEigenvectors);
-  if (es.info() != Eigen::Success) throw std::runtime_error("rootMusic: eigen-decomposition failed");
+  // Eigenvalues: Householder tridiagonalisation R = Q T Q^H (T real) and implicit QR on T.
+  const Eigen::Tridiagonalization<Eigen::MatrixXcd> tri(R);
+  const Eigen::VectorXd diag = tri.diagonal();
+  const Eigen::VectorXd sub = tri.subDiagonal();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> tes;
+  tes.computeFromTridiagonal(diag, sub, Eigen::EigenvaluesOnly);
+  if (tes.info() != Eigen::Success) throw std::runtime_error("rootMusic: tridiagonal QR failed");
   RootMusicResult res;
-  res.eigenvalues = es.eigenvalues().reverse();
+  res.eigenvalues = tes.eigenvalues().reverse();
   const int cap = params.max_signal_size > 0 ? params.max_signal_size : std::max(1, M / 2);
   res.signal_size = params.subspace == SubspaceRule::Fixed
                         ? params.signal_size
                         : subspaceSize(res.eigenvalues, snapshots, params.subspace, std::min(cap, M - 1));
   if (res.signal_size == 0) return res;
-  const std::vector<cd> a = noisePolynomial(es.eigenvectors(), res.signal_size);
+  const std::vector<cd> a = noisePolynomial(subspaceBasis(tri, diag, sub, res.eigenvalues, R, res.signal_size),
+                                            res.signal_size);
   res.roots = params.rooting == Rooting::Companion ? companionRoots(a, params.min_radius)
                                                     : nearCircleRoots(a, params.min_radius, nullptr);
   // Root-MUSIC keeps the p roots closest to the unit circle (the rest belong to the noise subspace).

@@ -81,7 +81,8 @@ std::vector<SpectralPoint> rootMusicPoints(const IfCube& cube, const RootMusicPa
 Eigen::MatrixXcd autocorrelationDirect(const IfCube& cube, int order, bool forward_backward);
 
 // Coefficients a[0 .. 2(M-1)] of P(z) = z^(M-1) Q(z) (a[k] multiplies z^k) from the eigenvectors of
-// R in ascending eigenvalue order (columns) and the signal-subspace size p: a[M-1+d] = q_d, the sum
+// R in ascending eigenvalue order (columns: all M, or only the p signal ones when p <= M / 2) and
+// the signal-subspace size p: a[M-1+d] = q_d, the sum
 // of the d-th diagonal of E_n E_n^H, a[M-1-d] = conj(q_d).
 std::vector<std::complex<double>> noisePolynomial(const Eigen::MatrixXcd& eigenvectors_asc, int signal_size);
 

@@ -293,3 +293,30 @@ TEST(RootMusic, InvalidParametersThrow) {
   }
   EXPECT_THROW(tr::fitAmplitudes(cube, {cd(1.0, 0.0)}, 3), std::invalid_argument);
 }
+
+TEST(RootMusicRooting, FastSignalSubspaceEqualsFullEigenSolver) {
+  // rootMusic() gets the signal eigenvectors by tridiagonal inverse iteration; compare with the
+  // roots from the full Hermitian eigen-solver, including two nearly equal-power close tones.
+  std::vector<Tone> ten;
+  for (int m = 0; m < 10; ++m) ten.push_back({-0.45 + 0.093 * m, std::polar(0.3 + 0.07 * m, 0.5 * m)});
+  const std::vector<std::vector<Tone>> sets = {kFive, ten, {{0.1, {1.0, 0.0}}, {0.1 + 0.7 / 256, {0.0, 1.0}}}};
+  for (std::size_t ci = 0; ci < sets.size(); ++ci) {
+    const tr::IfCube cube = makeCube(256, 12, 1, sets[ci], 1e-3, 31 + ci);
+    const int M = 100;
+    const Eigen::MatrixXcd R = tr::autocorrelation(cube, M, true);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> es(R);
+    const int p = int(sets[ci].size());
+    auto ref = tr::companionRoots(tr::noisePolynomial(es.eigenvectors(), p), 0.9);
+    ref.resize(std::size_t(p));
+    tr::RootMusicParams prm;
+    prm.subspace = tr::SubspaceRule::Fixed;
+    prm.signal_size = p;
+    prm.rooting = tr::Rooting::Companion;
+    const auto got = tr::rootMusic(R, 12 * (256 - M + 1), prm);
+    ASSERT_EQ(got.roots.size(), ref.size()) << "case " << ci;
+    EXPECT_LE((got.eigenvalues - es.eigenvalues().reverse()).norm(), 1e-12 * es.eigenvalues().norm());
+    for (std::size_t i = 0; i < ref.size(); ++i)
+      EXPECT_LE(std::abs(got.roots[i] - ref[i]), 1e-8) << "case " << ci << " root " << i << ": " << got.roots[i]
+                                                      << " vs full solver " << ref[i];
+  }
+}
