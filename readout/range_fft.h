@@ -35,7 +35,8 @@ std::vector<double> rangeProfile(const IfCube& cube, const RangeFftParams& param
 
 // Local maxima of the profile above the threshold, each with its per-column complex amplitude
 // (the windowed FFT value at the peak bin of each column, gain-normalised, like rangeProfile),
-// frequency refined by parabolic interpolation of the log power, radius 1.
+// frequency refined by parabolic interpolation of the log power, radius 1. Sorted by power,
+// strongest first. The median and the local-maximum test run over all nfft (circular) bins.
 std::vector<SpectralPoint> fftPoints(const IfCube& cube, const RangeFftParams& params);
 
 }  // namespace tagforge::readout

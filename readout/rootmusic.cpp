@@ -115,12 +115,18 @@ void sortClosestFirst(std::vector<cd>& roots) {
 // Autocorrelation
 // ------------------------------------------------------------------------------------------------
 
+// (R + J conj(R) J) / 2 in place: entries (i, j) and (M-1-i, M-1-j) become f and conj(f).
 static void forwardBackward(Eigen::MatrixXcd& R) {
   const Eigen::Index M = R.rows();
-  Eigen::MatrixXcd F(M, M);
   for (Eigen::Index j = 0; j < M; ++j)
-    for (Eigen::Index i = 0; i < M; ++i) F(i, j) = 0.5 * (R(i, j) + std::conj(R(M - 1 - i, M - 1 - j)));
-  R.swap(F);
+    for (Eigen::Index i = 0; i < M; ++i) {
+      const Eigen::Index i2 = M - 1 - i, j2 = M - 1 - j;
+      const Eigen::Index lin = j * M + i, lin2 = j2 * M + i2;
+      if (lin > lin2) continue;
+      const cd f = 0.5 * (R(i, j) + std::conj(R(i2, j2)));
+      R(i, j) = f;
+      R(i2, j2) = std::conj(f);
+    }
 }
 
 Eigen::MatrixXcd autocorrelation(const IfCube& cube, int order, bool forward_backward) {
@@ -136,17 +142,17 @@ Eigen::MatrixXcd autocorrelation(const IfCube& cube, int order, bool forward_bac
   Eigen::MatrixXcd R = Eigen::MatrixXcd::Zero(M, M);
   // Correction D = T T^H - H H^H with H(i, s) = x_s[i], T(i, s) = x_s[i + K], i < M - 1, so that
   // R(i + 1, j + 1) = R(i, j) + D(i, j) (one window slide along each diagonal).
-  Eigen::MatrixXcd H(M - 1, S), T(M - 1, S);
+  // Stored transposed (S x (M-1)) so that the S values of one row index are contiguous.
+  Eigen::MatrixXcd Ht(S, M - 1), Tt(S, M - 1);
   for (int s = 0; s < S; ++s) {
     const cd* x = cube.data.data() + std::size_t(s) * std::size_t(N);
     Eigen::Map<const Eigen::VectorXcd> x0(x, K);
     for (int j = 0; j < M; ++j) R(0, j) += Eigen::Map<const Eigen::VectorXcd>(x + j, K).dot(x0);
-    H.col(s) = Eigen::Map<const Eigen::VectorXcd>(x, M - 1);
-    T.col(s) = Eigen::Map<const Eigen::VectorXcd>(x + K, M - 1);
+    Ht.row(s) = Eigen::Map<const Eigen::RowVectorXcd>(x, M - 1);
+    Tt.row(s) = Eigen::Map<const Eigen::RowVectorXcd>(x + K, M - 1);
   }
   // Only the upper triangle of D is needed; explicit real arithmetic (tiny inner dimension S, and
   // no OpenMP-parallel GEMM inside this engine).
-  const Eigen::MatrixXcd Tt = T.transpose(), Ht = H.transpose();  // S x (M-1): rows contiguous per i
   for (Index j = 1; j < M; ++j) {
     const cd* tj = Tt.data() + (j - 1) * S;
     const cd* hj = Ht.data() + (j - 1) * S;
