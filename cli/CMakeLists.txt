@@ -7,5 +7,6 @@ add_executable(tagforge
   cmd_design.cpp
   cmd_compare.cpp
   cmd_check.cpp
+  cmd_readout.cpp
   input.cpp)
-target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design CLI11::CLI11 tagforge::warnings)
+target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design tagforge::readout CLI11::CLI11 tagforge::warnings)

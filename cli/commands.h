@@ -15,5 +15,6 @@ Action registerRcs(CLI::App& app);
 Action registerDesign(CLI::App& app);
 Action registerCompare(CLI::App& app);
 Action registerCheck(CLI::App& app);
+Action registerReadout(CLI::App& app);
 
 }  // namespace tagforge::cli

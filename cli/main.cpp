@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   actions["design"] = cli::registerDesign(app);
   actions["compare"] = cli::registerCompare(app);
   actions["check"] = cli::registerCheck(app);
+  actions["readout"] = cli::registerReadout(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -32,8 +32,6 @@ bool isSpecPath(const std::string& path) {
   return ext == ".json";
 }
 
-namespace {
-
 Eigen::Affine3d parseTransform(ObjectReader& t) {
   Eigen::Affine3d xf = Eigen::Affine3d::Identity();
   if (const Json* rot = t.rawOptional("rotate_deg")) {
@@ -61,6 +59,8 @@ Eigen::Affine3d parseTransform(ObjectReader& t) {
   t.finish();
   return xf;
 }
+
+namespace {
 
 MeshFileParams parseMeshFile(ObjectReader& r) {
   MeshFileParams p;

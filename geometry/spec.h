@@ -32,6 +32,9 @@ struct Spec {
 double metresPerUnit(const std::string& unit);
 
 Spec parseSpec(const Json& j, const std::string& file);
+// A {"rotate_deg": [rx, ry, rz], "translate": [L, L, L]} object (R = Rz Ry Rx, then translate);
+// unknown keys are rejected.
+Eigen::Affine3d parseTransform(ObjectReader& t);
 Spec loadSpec(const std::string& path);
 // True when the path looks like a spec (".json"), false for a mesh file.
 bool isSpecPath(const std::string& path);

@@ -6,7 +6,11 @@ add_library(tagforge_readout
   radar.cpp
   rootmusic.cpp
   range_fft.cpp
-  dbscan.cpp)
+  dbscan.cpp
+  scene.cpp
+  synth.cpp
+  slant.cpp
+  readability.cpp)
 add_library(tagforge::readout ALIAS tagforge_readout)
-target_link_libraries(tagforge_readout PUBLIC tagforge::core Eigen3::Eigen
+target_link_libraries(tagforge_readout PUBLIC tagforge::core tagforge::geometry tagforge::em Eigen3::Eigen
   PRIVATE tagforge::warnings PkgConfig::FFTW3 nanoflann::nanoflann OpenMP::OpenMP_CXX)

@@ -1,7 +1,10 @@
 // FMCW radar presets and the link budget; the parameter table is in radar.h.
 #include "readout/radar.h"
 
+#include <algorithm>
 #include <stdexcept>
+
+#include "core/error.h"
 
 namespace tagforge::readout {
 
@@ -19,7 +22,29 @@ double RadarParams::processingGain() const {
   return static_cast<double>(samples) * static_cast<double>(chirps_integrated);
 }
 
-std::vector<std::string> radarPresetNames() { return {"ti-iwr1443"}; }
+double RadarParams::chirpSlope() const { return bandwidth_hz / chirp_duration_s; }
+
+double RadarParams::rangeOfFreq(double freq) const {
+  double u = -freq - std::floor(-freq);  // in [0, 1)
+  return u * maxUnaliasedRange();
+}
+
+double RadarParams::freqOfRange(double range_m) const {
+  double f = -range_m / maxUnaliasedRange();
+  f -= std::floor(f + 0.5);
+  return f;
+}
+
+std::vector<VirtualElement> RadarParams::virtualArray() const {
+  std::vector<VirtualElement> v;
+  const double half = 0.5 * wavelength();
+  for (int t = 0; t < txCount(); ++t)
+    for (int r = 0; r < rxCount(); ++r)
+      v.push_back({t, r, (mimo.tx[t][0] + mimo.rx[r][0]) * half, (mimo.tx[t][1] + mimo.rx[r][1]) * half});
+  return v;
+}
+
+std::vector<std::string> radarPresetNames() { return {"ti-iwr1443", "generic"}; }
 
 RadarParams radarPreset(const std::string& name) {
   if (name == "ti-iwr1443") {
@@ -38,6 +63,29 @@ RadarParams radarPreset(const std::string& name) {
     p.antenna.beamwidth_h = degToRad(56.0);
     p.noise_figure = fromDb(15.0);
     p.noise_bandwidth_hz = p.sample_rate_hz;
+    p.chirp_interval_s = 200e-6;
+    p.mimo.tx = {{0, 0}, {2, 1}, {4, 0}};
+    p.mimo.rx = {{0, 0}, {1, 0}, {2, 0}, {3, 0}};
+    return p;
+  }
+  if (name == "generic") {
+    RadarParams p;
+    p.name = name;
+    p.center_freq_hz = 77e9;
+    p.bandwidth_hz = 1e9;
+    p.chirp_duration_s = 50e-6;
+    p.samples = 256;
+    p.sample_rate_hz = 256.0 / 50e-6;
+    p.chirps = 64;
+    p.tx_power_w = fromDb(10.0) * 1e-3;
+    p.antenna.peak_gain = fromDb(12.0);
+    p.antenna.beamwidth_e = degToRad(30.0);
+    p.antenna.beamwidth_h = degToRad(60.0);
+    p.noise_figure = fromDb(12.0);
+    p.noise_bandwidth_hz = p.sample_rate_hz;
+    p.chirp_interval_s = 60e-6;
+    p.mimo.tx = {{0, 0}};
+    p.mimo.rx = {{0, 0}, {1, 0}, {2, 0}, {3, 0}};
     return p;
   }
   std::string known;
@@ -102,6 +150,34 @@ RadarParams parseRadar(ObjectReader& r) {
   if (!hasPreset && nfNeeded && !r.has("noise_figure"))
     r.fail("noise_figure", "required (no \"preset\" and no \"min_detectable_power\" given)");
   p.noise_figure = r.quantity("noise_figure", Quantity::Gain, p.noise_figure, Bounds::closed(1.0, 1e4));
+  p.chirp_interval_s = r.quantity("chirp_interval", Quantity::Time,
+                                  hasPreset ? std::max(p.chirp_interval_s, p.chirp_duration_s) : p.chirp_duration_s,
+                                  Bounds::closed(p.chirp_duration_s, 1.0));
+  if (hasPreset && !r.has("chirp_interval") && p.chirp_interval_s < p.chirp_duration_s) p.chirp_interval_s = p.chirp_duration_s;
+  if (auto m = r.objectOptional("mimo")) {
+    auto readPairs = [&](const std::string& key) {
+      std::vector<std::array<double, 2>> out;
+      const Json& a = m->raw(key);
+      const std::string ptr = m->pointer(key);
+      if (!a.is_array() || a.empty() || a.size() > 16)
+        throw InputError(m->file(), ptr, "expected an array of 1..16 [h, e] pairs (units of lambda/2)");
+      for (size_t i = 0; i < a.size(); ++i) {
+        const Json& e = a[i];
+        if (!e.is_array() || e.size() != 2 || !e[0].is_number() || !e[1].is_number() ||
+            !std::isfinite(e[0].get<double>()) || !std::isfinite(e[1].get<double>()) ||
+            std::abs(e[0].get<double>()) > 1e3 || std::abs(e[1].get<double>()) > 1e3)
+          throw InputError(m->file(), jsonPointerChild(ptr, i), "expected [h, e]: two finite numbers (lambda/2 units, |.| <= 1000)");
+        out.push_back({e[0].get<double>(), e[1].get<double>()});
+      }
+      return out;
+    };
+    p.mimo.tx = readPairs("tx");
+    p.mimo.rx = readPairs("rx");
+    m->finish();
+  } else if (!hasPreset) {
+    p.mimo.tx = {{0, 0}};
+    p.mimo.rx = {{0, 0}};
+  }
   r.finish();
   return p;
 }
@@ -128,7 +204,9 @@ Json radarJson(const RadarParams& p) {
             {"losses_db", toDb(p.losses)},
             {"range_resolution_m", p.rangeResolution()},
             {"max_unaliased_range_m", p.maxUnaliasedRange()},
-            {"processing_gain_db", toDb(p.processingGain())}};
+            {"processing_gain_db", toDb(p.processingGain())},
+            {"chirp_interval_s", p.chirp_interval_s},
+            {"mimo", {{"tx_lambda_half", p.mimo.tx}, {"rx_lambda_half", p.mimo.rx}, {"virtual_channels", p.txCount() * p.rxCount()}}}};
   if (p.min_detectable_power_w) j["min_detectable_power_w"] = *p.min_detectable_power_w;
   return j;
 }

@@ -20,6 +20,23 @@
 // | min_detectable_power| min_detectable_power_w | W | none (noise model)    | > 0; replaces SNR model |
 // | temperature         | temperature_k      | K    | 290 (T0)               | (0, 1000]            |
 // | losses              | losses             | -    | 0 dB                   | [0 dB, 60 dB]        | system/implementation losses
+// | chirp_interval      | chirp_interval_s   | s    | 200 us                 | [chirp_duration, 1 s]| start-to-start, one TX chirp to the next |
+// | mimo.tx             | mimo.tx            | lambda/2 | [[0,0],[2,1],[4,0]] | 1..16 [h, e] pairs  | TX phase centres (h: azimuth axis, e: elevation axis) |
+// | mimo.rx             | mimo.rx            | lambda/2 | [[0,0],[1,0],[2,0],[3,0]] | 1..16 pairs   | RX phase centres |
+//
+// Presets: "ti-iwr1443" (below) and "generic" (a generic single-TX FMCW radar: 77 GHz,
+// 1 GHz sweep over 50 us, 256 complex samples at 5.12 Msps (38.4 m unaliased), 64 chirps at
+// 60 us, 1 TX x 4 RX (lambda/2), 10 dBm, 12 dBi, 30 x 60 deg beams, NF 12 dB; an illustrative
+// configuration, not a product).
+//
+// MIMO (TDM): in chirp loop k the transmitters fire in turn, TX t at
+// t = (k n_tx + t) chirp_interval; the virtual channel (t, r) has its phase centre at
+// (tx_t + rx_r) lambda/2 in the radar's (h, e) plane (both elements counted once: the two-way
+// phase is that of a monostatic element at the midpoint, doubled), ordered t-major. The
+// ti-iwr1443 layout (IWR1443BOOST): TX1 and TX3 2 lambda apart make an 8-element lambda/2 row
+// with the 4 RX; TX2 sits lambda/2 higher and one lambda (two elements) along: a second row of
+// 4 virtual elements over row positions 2..5, giving elevation (MilliSign Sec. 3.2, 7.2.1).
+// The chirp loop takes n_tx chirp intervals (600 us for the preset), a frame `chirps` loops.
 //
 // Antenna pattern (documented model): Gaussian main beam, identical for Tx and Rx,
 //   G_dB(e, h) = G0_dB - 12 ((e / bw_e)^2 + (h / bw_h)^2)
@@ -46,6 +63,7 @@
 // half-beamwidths (assumed from the EVM antenna plots); 512 complex ADC samples at
 // 512 / 110 us = 4.6545 Msps, so the unaliased (complex IF) range is
 // f_s c T_c / (2 B) = 4.6545e6 * 3e8 * 110e-6 / 8e9 = 19.2 m; 32 chirps per frame (MilliSign).
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -66,6 +84,16 @@ struct AntennaPattern {
   double gain(double off_e, double off_h) const;
 };
 
+struct VirtualElement {
+  int tx = 0, rx = 0;
+  double h = 0.0, e = 0.0;  // phase centre tx + rx, in the radar's (h, e) plane, m (lambda/2 units * lambda/2)
+};
+
+struct MimoLayout {
+  std::vector<std::array<double, 2>> tx;  // [h, e] in units of lambda/2
+  std::vector<std::array<double, 2>> rx;
+};
+
 struct RadarParams {
   std::string name;  // preset name or "custom"
   double center_freq_hz = 0.0;
@@ -82,14 +110,25 @@ struct RadarParams {
   double temperature_k = kT0;
   double losses = 1.0;          // linear (not dB), >= 1
   std::optional<double> min_detectable_power_w;
+  double chirp_interval_s = 0.0;  // start-to-start of consecutive (TDM) chirps
+  MimoLayout mimo;
 
   double wavelength() const;            // c / f_c
   double rangeResolution() const;       // c / (2 B)
   double maxUnaliasedRange() const;     // f_s c T_c / (2 B) (complex sampling)
   double processingGain() const;        // samples * chirps_integrated (linear)
+  double chirpSlope() const;            // B / T_c, Hz/s
+  // Range (m) of a normalised IF frequency (cycles/sample) for this radar's IF sign convention
+  // (the IF is the stop-and-go response e^{-j 2 pi f(t) d / c}: range maps to negative
+  // frequency), wrapped into [0, maxUnaliasedRange()).
+  double rangeOfFreq(double freq_cycles_per_sample) const;
+  double freqOfRange(double range_m) const;  // inverse, wrapped into [-0.5, 0.5)
+  std::vector<VirtualElement> virtualArray() const;  // t-major: channel = t * n_rx + r
+  int txCount() const { return static_cast<int>(mimo.tx.size()); }
+  int rxCount() const { return static_cast<int>(mimo.rx.size()); }
 };
 
-// Known presets: "ti-iwr1443". Throws std::invalid_argument for an unknown name (the message
+// Known presets: "ti-iwr1443", "generic". Throws std::invalid_argument for an unknown name (the message
 // lists the known ones).
 RadarParams radarPreset(const std::string& name);
 std::vector<std::string> radarPresetNames();

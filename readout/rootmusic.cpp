@@ -600,7 +600,9 @@ RootMusicResult rootMusic(const Eigen::MatrixXcd& R, int snapshots, const RootMu
   res.roots = params.rooting == Rooting::Companion ? companionRoots(a, params.min_radius)
                                                     : nearCircleRoots(a, params.min_radius, nullptr);
   // Root-MUSIC keeps the p roots closest to the unit circle (the rest belong to the noise subspace).
-  if (res.roots.size() > std::size_t(res.signal_size)) res.roots.resize(std::size_t(res.signal_size));
+  // With keep_noise_roots the others stay too (MilliSign's point cloud, whose noise roots give mu0).
+  if (!params.keep_noise_roots && res.roots.size() > std::size_t(res.signal_size))
+    res.roots.resize(std::size_t(res.signal_size));
   return res;
 }
 

@@ -11,6 +11,7 @@
 // | min_radius        | min_radius       | -    | 0.9     | (0, 1]: roots kept have |z| >= it|
 // | rooting           | rooting          | -    | "near_circle" | "near_circle" | "companion" |
 // | chirps_used       | chirps_used      | -    | 1       | 1 .. chirps (amplitude LS columns) |
+// | keep_noise_roots  | keep_noise_roots | -    | false   | bool: return every root with |z| >= min_radius, not only the p closest |
 //
 // R = (1/S) sum over sequences s (every channel and chirp) of the M x M sample autocorrelation of
 // the sliding windows of s (Eq. 15), optionally forward-backward averaged; its noise subspace E_n
@@ -42,6 +43,7 @@ struct RootMusicParams {
   double min_radius = 0.9;
   Rooting rooting = Rooting::NearCircle;
   int chirps_used = 1;
+  bool keep_noise_roots = false;  // also return the noise-subspace roots with |z| >= min_radius
 };
 
 // Eq. 15: the averaged M x M autocorrelation over every (channel, chirp) sequence of the cube,

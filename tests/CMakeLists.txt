@@ -54,7 +54,9 @@ gtest_discover_tests(tagforge_tests_design DISCOVERY_TIMEOUT 60)
 add_executable(tagforge_tests_readout
   readout/dbscan_test.cpp
   readout/rootmusic_test.cpp
-  readout/range_fft_test.cpp)
+  readout/range_fft_test.cpp
+  readout/synth_test.cpp
+  readout/slant_test.cpp)
 target_link_libraries(tagforge_tests_readout PRIVATE tagforge::readout GTest::gtest_main tagforge::warnings)
 target_include_directories(tagforge_tests_readout PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(tagforge_tests_readout PRIVATE TAGFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

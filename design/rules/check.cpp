@@ -54,6 +54,28 @@ readout::RadarParams parseRadarJson(ObjectReader& r) {
   p.temperature_k = numberOr(r, "temperature_k", readout::kT0, Bounds{0.0, 1000.0, true, false});
   p.losses = readout::fromDb(numberOr(r, "losses_db", 0.0, Bounds::closed(0.0, 60.0)));
   if (r.has("min_detectable_power_w")) p.min_detectable_power_w = number(r, "min_detectable_power_w", Bounds::positive());
+  p.chirp_interval_s = numberOr(r, "chirp_interval_s", p.chirp_duration_s, Bounds::closed(p.chirp_duration_s, 1.0));
+  // Designs written before the MIMO layout was stored take the preset's layout (or 1 x 1).
+  p.mimo.tx = {{0, 0}};
+  p.mimo.rx = {{0, 0}};
+  for (const auto& known : readout::radarPresetNames())
+    if (known == p.name) p.mimo = readout::radarPreset(known).mimo;
+  if (auto m = r.objectOptional("mimo")) {
+    auto pairs = [&](const std::string& key) {
+      std::vector<std::array<double, 2>> out;
+      const Json& v = m->raw(key);
+      if (!v.is_array() || v.empty()) m->fail(key, "expected an array of [h, e] pairs");
+      for (size_t i = 0; i < v.size(); ++i) {
+        if (!v[i].is_array() || v[i].size() != 2 || !v[i][0].is_number() || !v[i][1].is_number())
+          throw InputError(m->file(), jsonPointerChild(m->pointer(key), i), "expected [h, e] (two numbers)");
+        out.push_back({v[i][0].get<double>(), v[i][1].get<double>()});
+      }
+      return out;
+    };
+    p.mimo.tx = pairs("tx_lambda_half");
+    p.mimo.rx = pairs("rx_lambda_half");
+    m->consume("virtual_channels");
+  }
   return p;
 }
 

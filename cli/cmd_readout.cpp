@@ -1,0 +1,251 @@
+// tagforge readout slant DESIGN_OR_SPEC (--at R,THETA,PHI | --range LIST --theta GRID --phi GRID -o MAP.csv)
+//   [--frames 32] [--seed 1] [--engine rootmusic|fft] [--scene SCENE.json] [--radar RADAR.json]
+//   [--processing PROC.json] [--cr-map MAP.csv] [--rays-per-lambda 10] [--json]
+// The slant-range readout (readout/slant.h) of a cr_array_tag spec or a design.json written by
+// `tagforge design` (its tag and radar). The CR amplitudes come from --cr-map (an RCS map of the
+// mounted CR unit, e.g. `tagforge rcs` of examples/cr_millisign.json) or, by default, from SBR of
+// the mounted CR unit per look direction.
+// --at: one position; --json prints {"decoded", "expected", "detection_rate", "snr_db", "ber",
+//   "range_error_m", "azimuth_error_deg", "elevation_error_deg", "frames", "tags": [...]};
+//   exit 1 when the first tag's most frequent decoding is not its bits.
+// --range/--theta/--phi: the readability map CSV (readout/readability.h) written atomically to -o.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "cli/commands.h"
+#include "cli/json_out.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "core/units.h"
+#include "design/rules.h"
+#include "em/rcs_map.h"
+#include "geometry/spec.h"
+#include "readout/readability.h"
+#include "readout/slant.h"
+
+namespace tagforge::cli {
+
+namespace {
+
+struct TagInput {
+  geometry::CrArrayParams tag;
+  std::optional<readout::RadarParams> radar;  // from a design
+};
+
+TagInput loadTagInput(const std::string& path) {
+  const Json j = loadJsonFile(path);
+  TagInput in;
+  if (j.is_object() && j.contains("spec") && j.contains("requirements")) {
+    design::CheckInput d = design::loadDesignForCheck(path);
+    in.tag = d.tag;
+    in.radar = d.requirements.radar;
+    return in;
+  }
+  geometry::Spec spec = geometry::parseSpec(j, path);
+  const auto* cr = std::get_if<geometry::CrArrayParams>(&spec.shape);
+  if (!cr) throw InputError(path, "/type", "the slant-range readout needs a cr_array_tag spec or a design.json, got \"" + spec.type + "\"");
+  in.tag = *cr;
+  return in;
+}
+
+Json numberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json tagJson(const readout::TagReadout& t, int frames) {
+  return {{"name", t.name},
+          {"decoded", t.decoded},
+          {"expected", t.expected},
+          {"detection_rate", t.detection_rate},
+          {"snr_db", numberOrNull(t.snr_db)},
+          {"ber", t.ber},
+          {"range_error_m", numberOrNull(t.range_error_m)},
+          {"azimuth_error_deg", numberOrNull(t.azimuth_error_deg)},
+          {"elevation_error_deg", numberOrNull(t.elevation_error_deg)},
+          {"frames", frames},
+          {"frames_decoded", t.frames_decoded}};
+}
+
+}  // namespace
+
+Action registerReadout(CLI::App& app) {
+  struct Opts {
+    std::string cloud;
+    std::string input, at, ranges, thetas, phis, output, scene, radar, processing, crMap, engine;
+    int frames = 32;
+    uint64_t seed = 1;
+    double raysPerLambda = 10.0;
+    bool json = false;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* cmd = app.add_subcommand("readout", "Simulate a radar reading a tag");
+  cmd->require_subcommand(1);
+  CLI::App* slant = cmd->add_subcommand("slant", "MilliSign slant-range readout: FMCW IF, Root-MUSIC + DBSCAN, decode");
+  slant->add_option("INPUT", o->input, "cr_array_tag spec or design.json")->required();
+  slant->add_option("--at", o->at, "Radar position R,THETA,PHI (m, deg, deg; units allowed: 12.6m,45deg,0deg)");
+  slant->add_option("--range", o->ranges, "Map: ranges (m), e.g. 5,10,15");
+  slant->add_option("--theta", o->thetas, "Map: theta grid (deg), e.g. 30:65:5");
+  slant->add_option("--phi", o->phis, "Map: phi grid (deg), e.g. -15:15:5");
+  slant->add_option("-o,--output", o->output, "Map: CSV file to write");
+  slant->add_option("--frames", o->frames, "Frames per position (detection rate over them)")->check(CLI::Range(1, 100000));
+  slant->add_option("--seed", o->seed, "Noise seed");
+  slant->add_option("--engine", o->engine, "rootmusic (default) or fft (the range-FFT baseline)");
+  slant->add_option("--scene", o->scene, "Scene JSON: clutter, ground, weather, velocity, more tags (readout/scene.h)");
+  slant->add_option("--radar", o->radar, "Radar JSON ({\"preset\": \"ti-iwr1443\", ...overrides}); default: the design's radar or ti-iwr1443");
+  slant->add_option("--processing", o->processing, "Processing JSON (readout/slant.h table)");
+  slant->add_option("--cr-map", o->crMap, "RCS map (CSV + sidecar) of the mounted CR unit; default: SBR per look direction");
+  slant->add_option("--rays-per-lambda", o->raysPerLambda, "SBR density for the CR unit (default 10)")->check(CLI::Range(1.0, 100.0));
+  slant->add_option("--cloud", o->cloud, "With --at: write the last frame's point cloud (CSV) to this file");
+  slant->add_flag("--json", o->json, "Print the results as one JSON object on stdout");
+  return [o, slant]() {
+    if (!slant->parsed()) return 2;
+    const bool mapMode = !o->ranges.empty() || !o->thetas.empty() || !o->phis.empty();
+    if (mapMode == !o->at.empty())
+      throw InputError("", "", "give either --at R,THETA,PHI or the map grid --range, --theta, --phi with -o");
+    if (mapMode && (o->ranges.empty() || o->thetas.empty() || o->phis.empty() || o->output.empty()))
+      throw InputError("", "", "the readability map needs --range, --theta, --phi and -o FILE.csv");
+    if (mapMode) {
+      const std::filesystem::path dir = std::filesystem::path(o->output).parent_path();
+      if (!dir.empty() && !std::filesystem::is_directory(dir))
+        throw InputError(o->output, "", "the folder for the map does not exist");
+    }
+    TagInput in = loadTagInput(o->input);
+    readout::RadarParams radar = in.radar ? *in.radar : readout::radarPreset("ti-iwr1443");
+    if (!o->radar.empty()) {
+      const Json rj = loadJsonFile(o->radar);
+      ObjectReader rr(rj, o->radar, "");
+      radar = readout::parseRadar(rr);
+    }
+    readout::SlantProcessing proc;
+    proc.max_range_m = radar.maxUnaliasedRange();
+    if (!o->processing.empty()) {
+      const Json pj = loadJsonFile(o->processing);
+      ObjectReader pr(pj, o->processing, "");
+      proc = readout::parseProcessing(pr, radar);
+    }
+    if (!o->engine.empty()) {
+      if (o->engine == "rootmusic") proc.engine = readout::Engine::RootMusic;
+      else if (o->engine == "fft") proc.engine = readout::Engine::Fft;
+      else throw InputError("--engine", "", "expected rootmusic or fft, got \"" + o->engine + "\"");
+    }
+    if (proc.music.order >= radar.samples)
+      throw InputError(o->processing.empty() ? "--radar" : o->processing, "/rootmusic/order",
+                       "Root-MUSIC order must be below the radar's samples per chirp");
+    readout::Scene scene;
+    if (!o->scene.empty()) scene = readout::loadScene(o->scene);
+    readout::SceneTag first;
+    first.name = "tag";
+    first.cr = in.tag;
+    scene.tags.insert(scene.tags.begin(), first);
+    std::shared_ptr<readout::CrAmplitudeModel> mapModel;
+    if (!o->crMap.empty()) {
+      auto map = std::make_shared<em::RcsMap>(em::readRcsMap(o->crMap));
+      mapModel = readout::mapCrModel(map, o->crMap);
+    }
+    for (auto& t : scene.tags) t.model = mapModel ? mapModel : readout::sbrCrModel(t.cr, o->raysPerLambda);
+
+    readout::SlantRun run;
+    run.frames = o->frames;
+    run.seed = o->seed;
+    if (!mapMode) {
+      const auto parts = [&] {
+        std::vector<std::string> v;
+        std::string cur;
+        for (char c : o->at + ",") {
+          if (c == ',') {
+            v.push_back(cur);
+            cur.clear();
+          } else {
+            cur += c;
+          }
+        }
+        return v;
+      }();
+      if (parts.size() != 3) throw InputError("--at", "", "expected R,THETA,PHI (three values), got \"" + o->at + "\"");
+      double r, th, ph;
+      try {
+        r = parseQuantity(parts[0], Quantity::Length);
+        th = parseQuantity(parts[1], Quantity::Angle);
+        ph = parseQuantity(parts[2], Quantity::Angle);
+      } catch (const std::exception& e) {
+        throw InputError("--at", "", e.what());
+      }
+      if (!(r > 0) || r > 1e4) throw InputError("--at", "", "R must be in (0, 10 km]");
+      if (th < 0 || th > M_PI) throw InputError("--at", "", "THETA must be in [0, 180] deg");
+      const readout::SlantReadout res = readout::readSlant(radar, scene, proc, r, th, ph, run);
+      for (const auto& t : res.tags) {
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      "readout slant %s at (%.3g m, %.3g deg, %.3g deg): %s decoded \"%s\" (expected \"%s\"), detection "
+                      "rate %.3g over %d frames, SNR %.3g dB, BER %.3g, range error %.3g mm, az/el error %.3g/%.3g deg",
+                      o->input.c_str(), r, th * 180 / M_PI, ph * 180 / M_PI, t.name.c_str(), t.decoded.c_str(),
+                      t.expected.c_str(), t.detection_rate, res.frames, t.snr_db, t.ber, t.range_error_m * 1e3,
+                      t.azimuth_error_deg, t.elevation_error_deg);
+        log::info(buf);
+      }
+      if (!o->cloud.empty()) {
+        std::string csv = "range_m,azimuth_deg,elevation_deg,power_dbm,x_m,y_m,z_m,label,freq\n";
+        char buf[256];
+        for (const auto& c : res.last.cloud) {
+          std::snprintf(buf, sizeof buf, "%.6f,%.4f,%.4f,%.3f,%.4f,%.4f,%.4f,%d,%.8f\n", c.range_m, c.azimuth * 180 / M_PI,
+                        c.elevation * 180 / M_PI, 10 * std::log10(std::max(c.power_w, 1e-300)) + 30, c.position.x(),
+                        c.position.y(), c.position.z(), c.label, c.freq);
+          csv += buf;
+        }
+        writeFileAtomic(o->cloud, csv);
+      }
+      const readout::TagReadout& t0 = res.tags.front();
+      if (o->json) {
+        Json j = tagJson(t0, res.frames);
+        j.erase("name");
+        j["at"] = {{"range_m", r}, {"theta_deg", th * 180 / M_PI}, {"phi_deg", ph * 180 / M_PI}};
+        j["engine"] = proc.engine == readout::Engine::RootMusic ? "rootmusic" : "fft";
+        j["seed"] = o->seed;
+        Json tags = Json::array();
+        for (const auto& t : res.tags) tags.push_back(tagJson(t, res.frames));
+        j["tags"] = tags;
+        printJson(j);
+      }
+      return t0.decoded == t0.expected ? 0 : 1;
+    }
+    readout::ReadabilityGrid grid;
+    try {
+      grid.ranges_m = parseValueList(o->ranges, Quantity::Length);
+      grid.thetas = parseValueList(o->thetas, Quantity::Angle);
+      grid.phis = parseValueList(o->phis, Quantity::Angle);
+    } catch (const std::exception& e) {
+      throw InputError("--range/--theta/--phi", "", e.what());
+    }
+    const bool tty = ::isatty(2) && log::level() <= log::Level::Info;
+    auto progress = [tty](size_t done, size_t total) {
+      if (!tty) return;
+      const int width = 40, filled = static_cast<int>(width * done / std::max<size_t>(total, 1));
+      std::fprintf(stderr, "\r  [%s%s] %zu/%zu look positions", std::string(size_t(filled), '#').c_str(),
+                   std::string(size_t(width - filled), ' ').c_str(), done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+    const auto rows = readout::readabilityMap(radar, scene, proc, grid, run, progress);
+    writeFileAtomic(o->output, readout::readabilityCsv(rows));
+    size_t readable = 0;
+    for (const auto& r : rows) readable += r.tags.front().detection_rate >= 0.9 ? 1 : 0;
+    log::info("readout slant map: " + std::to_string(rows.size()) + " positions, " + std::to_string(readable) +
+              " with detection rate >= 0.9; wrote " + o->output);
+    if (o->json) {
+      Json arr = Json::array();
+      for (const auto& r : rows) {
+        Json j = tagJson(r.tags.front(), r.frames);
+        j["range_m"] = r.r;
+        j["theta_deg"] = r.theta * 180 / M_PI;
+        j["phi_deg"] = r.phi * 180 / M_PI;
+        arr.push_back(j);
+      }
+      printJson({{"map", o->output}, {"positions", rows.size()}, {"readable_positions", readable}, {"rows", arr}});
+    }
+    return 0;
+  };
+}
+
+}  // namespace tagforge::cli
