@@ -78,7 +78,8 @@ Action registerReadout(CLI::App& app) {
     int frames = 32;
     uint64_t seed = 1;
     double raysPerLambda = 10.0;
-    bool json = false;
+    bool json = false, directSbr = false;
+    int directFrequencies = 129;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("readout", "Simulate a radar reading a tag");
@@ -99,6 +100,8 @@ Action registerReadout(CLI::App& app) {
   slant->add_option("--cr-map", o->crMap, "RCS map (CSV + sidecar) of the mounted CR unit; default: SBR per look direction");
   slant->add_option("--rays-per-lambda", o->raysPerLambda, "SBR density for the CR unit (default 10)")->check(CLI::Range(1.0, 100.0));
   slant->add_option("--cloud", o->cloud, "With --at: write the last frame's point cloud (CSV) to this file");
+  slant->add_flag("--direct-sbr", o->directSbr, "Tags from a direct SBR run of the whole tag mesh (stepped-frequency response) instead of one point per CR");
+  slant->add_option("--direct-frequencies", o->directFrequencies, "With --direct-sbr: SBR frequencies across the sweep (default 129)")->check(CLI::Range(2, 4096));
   slant->add_flag("--json", o->json, "Print the results as one JSON object on stdout");
   return [o, slant]() {
     if (!slant->parsed()) return 2;
@@ -150,6 +153,9 @@ Action registerReadout(CLI::App& app) {
     readout::SlantRun run;
     run.frames = o->frames;
     run.seed = o->seed;
+    run.direct_sbr = o->directSbr;
+    run.direct.frequencies = o->directFrequencies;
+    run.direct.rays_per_lambda = o->raysPerLambda;
     if (!mapMode) {
       const auto parts = [&] {
         std::vector<std::string> v;

@@ -10,7 +10,8 @@ add_library(tagforge_readout
   scene.cpp
   synth.cpp
   slant.cpp
-  readability.cpp)
+  readability.cpp
+  direct.cpp)
 add_library(tagforge::readout ALIAS tagforge_readout)
 target_link_libraries(tagforge_readout PUBLIC tagforge::core tagforge::geometry tagforge::em Eigen3::Eigen
   PRIVATE tagforge::warnings PkgConfig::FFTW3 nanoflann::nanoflann OpenMP::OpenMP_CXX)

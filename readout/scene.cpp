@@ -259,6 +259,12 @@ RadarPose radarPoseAt(double r, double theta, double phi, const Vec3& look_at, d
   return p;
 }
 
+double patternGainToward(const RadarParams& radar, const RadarPose& pose, const Vec3& target, const Vec3& from) {
+  const Vec3 u = (target - from).normalized();
+  const double ub = u.dot(pose.b());
+  return radar.antenna.gain(std::atan2(u.dot(pose.e()), ub), std::atan2(u.dot(pose.h()), ub));
+}
+
 void azimuthElevation(const RadarPose& pose, const Vec3& point, double* az, double* el) {
   const Vec3 u = (point - pose.position).normalized();
   const double uh = u.dot(pose.h()), ue = u.dot(pose.e()), ub = u.dot(pose.b());

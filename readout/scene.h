@@ -58,6 +58,7 @@ class Solver;
 
 namespace tagforge::readout {
 
+struct RadarParams;
 using Vec3 = Eigen::Vector3d;
 using cd = std::complex<double>;
 
@@ -153,6 +154,9 @@ struct Scatterer {
   int bit = -1;   // bit slot (tags)
   int row = -1;   // CR row, -1 for a flat '0' cell
 };
+
+// The radar's one-way pattern gain (linear) toward `target` from an antenna at `from`.
+double patternGainToward(const RadarParams& radar, const RadarPose& pose, const Vec3& target, const Vec3& from);
 
 // Every scatterer for this pose (amplitudes at freq_hz, the centre frequency).
 std::vector<Scatterer> sceneScatterers(const Scene& scene, const RadarPose& pose, double freq_hz);

@@ -76,6 +76,7 @@ SlantProcessing parseProcessing(ObjectReader& r, const RadarParams& radar) {
   p.max_range_m = r.quantity("max_range", Quantity::Length, rmax, Bounds{0.0, rmax, true, true});
   p.min_range_m = r.quantity("min_range", Quantity::Length, p.min_range_m, Bounds{0.0, p.max_range_m, false, true});
   p.slot_tolerance = r.quantity("slot_tolerance", Quantity::Dimensionless, p.slot_tolerance, Bounds{0.0, 0.5, true, true});
+  p.motion_compensation = r.boolean("motion_compensation", p.motion_compensation);
   p.position_tolerance_m =
       r.quantity("position_tolerance", Quantity::Length, p.position_tolerance_m, Bounds{0.0, 10.0, true, true});
   r.finish();
@@ -100,7 +101,9 @@ std::vector<CloudPoint> pointCloud(const std::vector<SpectralPoint>& pts, const 
       if (std::abs(va[j].h - va[i].h) < 1e-9 * half && std::abs(va[j].e - va[i].e - half) < 1e-6 * half) pairsE.push_back({i, j});
     }
   const double rmax = proc.max_range_m > 0 ? proc.max_range_m : radar.maxUnaliasedRange();
-  const double phaseScale = (radar.center_freq_hz - 0.5 * radar.bandwidth_hz) / radar.center_freq_hz;
+  const double f0 = radar.center_freq_hz - 0.5 * radar.bandwidth_hz;
+  const double phaseScale = f0 / radar.center_freq_hz;
+  const double k0 = 2 * M_PI * f0 / kC;
   std::vector<CloudPoint> cloud;
   for (const SpectralPoint& sp : pts) {
     CloudPoint c;
@@ -110,20 +113,39 @@ std::vector<CloudPoint> pointCloud(const std::vector<SpectralPoint>& pts, const 
     c.power_w = sp.power();
     const int cols = static_cast<int>(sp.amplitude.size());
     const int loops = cols / L;
-    cd sh = 0.0, se = 0.0;
-    for (int k = 0; k < loops; ++k) {
-      for (auto [i, j] : pairsH) sh += sp.amplitude[k * L + j] * std::conj(sp.amplitude[k * L + i]);
-      for (auto [i, j] : pairsE) se += sp.amplitude[k * L + j] * std::conj(sp.amplitude[k * L + i]);
+    // Ego-motion: TX t fires t chirp intervals after TX 0 (and loop k, k n_tx intervals later), so
+    // a static scatterer in direction u gains 2 k_0 (u.v) dt of phase; undone with the radar's
+    // known velocity, the direction refined twice (boresight first).
+    const bool moving = pose.velocity.squaredNorm() > 0.0;
+    const double vrMoco = proc.motion_compensation ? pose.b().dot(pose.velocity) : 0.0;  // already removed
+    Vec3 u = pose.b();
+    double uh = 0.0, ue = 0.0, ub = 1.0;
+    for (int iter = 0; iter < (moving ? 3 : 1); ++iter) {
+      const double vr = u.dot(pose.velocity) - vrMoco;
+      cd sh = 0.0, se = 0.0;
+      auto amp = [&](int k, int l) {
+        const cd a = sp.amplitude[k * L + l];
+        if (!moving) return a;
+        const double tl = double(k * radar.txCount() + va[size_t(l)].tx) * radar.chirp_interval_s;
+        return a * std::polar(1.0, -2.0 * k0 * vr * tl);
+      };
+      for (int k = 0; k < loops; ++k) {
+        for (auto [i, j] : pairsH) sh += amp(k, j) * std::conj(amp(k, i));
+        for (auto [i, j] : pairsE) se += amp(k, j) * std::conj(amp(k, i));
+      }
+      // The amplitudes are referenced to sample 0, i.e. the chirp's start frequency f_0: the phase
+      // step over lambda_c / 2 is pi (f_0 / f_c) u.
+      uh = pairsH.empty() ? 0.0 : std::clamp(std::arg(sh) / (M_PI * phaseScale), -1.0, 1.0);
+      ue = pairsE.empty() ? 0.0 : std::clamp(std::arg(se) / (M_PI * phaseScale), -1.0, 1.0);
+      if (uh * uh + ue * ue > 1.0) ue = std::copysign(std::sqrt(std::max(0.0, 1.0 - uh * uh)), ue);
+      ub = std::sqrt(std::max(0.0, 1.0 - uh * uh - ue * ue));
+      u = uh * pose.h() + ue * pose.e() + ub * pose.b();
     }
-    // The amplitudes are referenced to sample 0, i.e. the chirp's start frequency f_0: the phase
-    // step over lambda_c / 2 is pi (f_0 / f_c) u.
-    const double uh = pairsH.empty() ? 0.0 : std::clamp(std::arg(sh) / (M_PI * phaseScale), -1.0, 1.0);
-    double ue = pairsE.empty() ? 0.0 : std::clamp(std::arg(se) / (M_PI * phaseScale), -1.0, 1.0);
-    if (uh * uh + ue * ue > 1.0) ue = std::copysign(std::sqrt(std::max(0.0, 1.0 - uh * uh)), ue);
-    const double ub = std::sqrt(std::max(0.0, 1.0 - uh * uh - ue * ue));
+    // Range-Doppler coupling: the beat is shifted by f_0 d'/c with d' = -2 u.v.
+    if (moving) c.range_m += f0 * u.dot(pose.velocity) / radar.chirpSlope();
     c.azimuth = std::atan2(uh, ub);
     c.elevation = std::asin(ue);
-    c.position = pose.position + c.range_m * (uh * pose.h() + ue * pose.e() + ub * pose.b());
+    c.position = pose.position + c.range_m * u;
     cloud.push_back(c);
   }
   return cloud;
@@ -185,9 +207,36 @@ std::vector<DecodedTag> decodeClusters(const std::vector<CloudPoint>& cloud, int
   return out;
 }
 
-FrameResult processFrame(const IfCube& cube, const RadarParams& radar, const RadarPose& pose, const SlantProcessing& proc,
+IfCube motionCompensated(const IfCube& cube, const RadarParams& radar, const RadarPose& pose) {
+  IfCube out = cube;
+  const double vb = pose.b().dot(pose.velocity);
+  if (vb == 0.0) return out;
+  const double f0 = radar.center_freq_hz - 0.5 * radar.bandwidth_hz;
+  const double dfn = radar.chirpSlope() / radar.sample_rate_hz;  // Hz per sample
+  const int ntx = radar.txCount(), nrx = radar.rxCount();
+  for (int k = 0; k < cube.chirps; ++k)
+    for (int t = 0; t < ntx; ++t) {
+      const double tc = double(k * ntx + t) * radar.chirp_interval_s;
+      const double dd = -2.0 * vb * tc;  // two-way path change along the boresight since chirp 0
+      const cd step = std::polar(1.0, 2 * M_PI * dfn * dd / kC);
+      for (int r = 0; r < nrx; ++r) {
+        cd* x = out.seq(t * nrx + r, k);
+        cd ph = std::polar(1.0, 2 * M_PI * f0 * dd / kC);
+        for (int n = 0; n < cube.samples; ++n) {
+          x[n] *= ph;
+          ph *= step;
+        }
+      }
+    }
+  return out;
+}
+
+FrameResult processFrame(const IfCube& cubeIn, const RadarParams& radar, const RadarPose& pose, const SlantProcessing& proc,
                          int nbits) {
   FrameResult fr;
+  const bool moco = proc.motion_compensation && pose.velocity.squaredNorm() > 0.0;
+  const IfCube mc = moco ? motionCompensated(cubeIn, radar, pose) : IfCube{};
+  const IfCube& cube = moco ? mc : cubeIn;
   std::vector<SpectralPoint> pts;
   if (proc.engine == Engine::RootMusic) {
     RootMusicResult detail;
@@ -241,7 +290,13 @@ SlantReadout readSlant(const RadarParams& radar, const Scene& scene, const Slant
     p.velocity = scene.velocity;
     return p;
   }();
-  const std::vector<Scatterer> scat = sceneScatterers(scene, pose0, radar.center_freq_hz);
+  std::vector<Scatterer> scat = sceneScatterers(scene, pose0, radar.center_freq_hz);
+  std::vector<TagResponse> direct;
+  if (run.direct_sbr) {
+    // The tags come from SBR of their whole meshes instead of one point per CR.
+    scat.erase(std::remove_if(scat.begin(), scat.end(), [](const Scatterer& s) { return s.tag >= 0; }), scat.end());
+    for (const auto& t : scene.tags) direct.push_back(directTagResponse(t, radar, pose0, scene.pol, run.direct));
+  }
   const int ntags = static_cast<int>(scene.tags.size());
   std::vector<TagTruth> truth;
   for (const auto& t : scene.tags) truth.push_back(tagTruth(t, pose0));
@@ -266,7 +321,8 @@ SlantReadout readSlant(const RadarParams& radar, const Scene& scene, const Slant
     so.noise = scene.noise;
     so.atmospheric_loss_db_per_m = scene.atmospheric_loss_db_per_m;
     so.seed = mixSeed(run.seed, uint64_t(f));
-    const IfCube cube = synthesize(radar, scat, pose0, so);
+    IfCube cube = synthesize(radar, scat, pose0, so);
+    for (const auto& d : direct) addTagResponse(cube, radar, pose0, d, scene.atmospheric_loss_db_per_m, so.t0);
     const int nbitsMax = static_cast<int>(scene.tags[0].cr.bits.size());
     FrameResult fr = processFrame(cube, radar, pose0, proc, nbitsMax);
     for (int ti = 0; ti < ntags; ++ti) {

@@ -14,11 +14,20 @@
 // | max_range               | max_range_m       | m    | unaliased    | (min_range, unaliased]       |
 // | slot_tolerance          | slot_tolerance    | -    | 0.3          | (0, 0.5): |offset| in bit slots |
 // | position_tolerance      | position_tolerance_m | m | 0.5 m        | (0, 10]: bit 0 within this of the truth |
+// | motion_compensation     | motion_compensation | - | true         | bool: undo the ego-motion along the boresight (below) |
 //
 // Angles: for every pair of virtual channels lambda/2 apart along h (same e), the phase of
 // sum c_j conj(c_i) is pi (f_0 / f_c) u_h (the amplitudes refer to sample 0, at the chirp's start
 // frequency f_0); likewise along e (u = unit vector to the scatterer in the radar frame), summed
 // over the chirps used; azimuth atan2(u_h, u_b), elevation asin(u_e).
+// Motion compensation (pose.velocity, known on a UAV from its IMU/GNSS): over a frame (32 loops x
+// 3 TX x 200 us = 19.2 ms) a radar closing at 3.5 m/s moves 6.7 cm, more than R_res, so the
+// tones migrate across chirps. processFrame first removes the boresight component of the motion
+// from every chirp: x_k[n] *= exp(+j 2 pi (f_0 + S t_n) dd_k / c), dd_k = -2 (b.v) t_k. The
+// residual per root, (u - b).v, is small near boresight and handled as follows. TDM transmitters fire one chirp
+// interval apart, so a static scatterer in direction u shows a phase 2 k_0 (u.v) t_tx across the
+// virtual array; its residual is removed per root (u from boresight, then refined twice), and the range is
+// corrected for range-Doppler coupling, R = R_beat + f_0 (u.v) / S.
 // Clustering: DBSCAN on (power dB / eps_power, x / eps_position, y / eps_position, z / eps_position).
 // Decoding a cluster (the tag cluster is one whose roots are ordered in range and alike in
 // power): sorted by range, its first and last roots are the framing bits 0 and N-1 (MilliSign's
@@ -36,6 +45,7 @@
 #include <vector>
 
 #include "core/json_reader.h"
+#include "readout/direct.h"
 #include "readout/if_cube.h"
 #include "readout/radar.h"
 #include "readout/range_fft.h"
@@ -57,6 +67,7 @@ struct SlantProcessing {
   double max_range_m = 0.0;  // 0: the radar's unaliased range
   double slot_tolerance = 0.3;
   double position_tolerance_m = 0.5;
+  bool motion_compensation = true;
 };
 
 SlantProcessing parseProcessing(ObjectReader& r, const RadarParams& radar);
@@ -93,6 +104,9 @@ struct DecodedTag {
 // Every cluster that decodes as an nbits tag, strongest first.
 std::vector<DecodedTag> decodeClusters(const std::vector<CloudPoint>& cloud, int nbits, const SlantProcessing& proc);
 
+// The cube with the boresight component of the ego-motion removed (above).
+IfCube motionCompensated(const IfCube& cube, const RadarParams& radar, const RadarPose& pose);
+
 // One frame processed: cloud and decoded tags.
 struct FrameResult {
   std::vector<CloudPoint> cloud;
@@ -126,6 +140,8 @@ struct SlantRun {
   int frames = 32;
   uint64_t seed = 1;
   double frame_period_s = 0.0;   // time between frame starts (0: frames repeat at the same pose)
+  bool direct_sbr = false;       // tags from a direct SBR run of the whole tag (readout/direct.h)
+  DirectOptions direct;
 };
 
 SlantReadout readSlant(const RadarParams& radar, const Scene& scene, const SlantProcessing& proc, double r,

@@ -193,3 +193,72 @@ TEST(SlantReadout, MetalWallAndVanDoNotStopDetection) {
 
 }  // namespace
 }  // namespace tagforge::readout
+
+namespace tagforge::readout {
+namespace {
+
+double meanTagPowerDb(const SlantReadout& r) {
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& t : r.last.tags)
+    for (int i : t.points) {
+      sum += 10 * std::log10(r.last.cloud[size_t(i)].power_w);
+      ++n;
+    }
+  return n ? sum / n : -1e9;
+}
+
+TEST(SlantReadout, DirectSbrOfWholeTagAgreesWithPointModel) {
+  Scene s;
+  s.tags.push_back(sceneTag("tag", "11000101"));
+  SlantRun run;
+  run.frames = 2;
+  const RadarParams radar = radarPreset("ti-iwr1443");
+  const SlantReadout points = readSlant(radar, s, SlantProcessing{}, 12.6, 45 * kDeg, 0.0, run);
+  run.direct_sbr = true;
+  run.direct.rays_per_lambda = 6.0;
+  const SlantReadout direct = readSlant(radar, s, SlantProcessing{}, 12.6, 45 * kDeg, 0.0, run);
+  const double pp = meanTagPowerDb(points), pd = meanTagPowerDb(direct);
+  std::printf("  bit power: point model %.2f dBW, direct SBR %.2f dBW; decoded %s / %s\n", pp, pd,
+              points.tags[0].decoded.c_str(), direct.tags[0].decoded.c_str());
+  EXPECT_EQ(direct.tags[0].decoded, "11000101");
+  EXPECT_NEAR(pd, pp, 4.0) << "whole-tag SBR (couplings, base plate) vs independent CRs";
+  EXPECT_LT(direct.tags[0].range_error_m, 0.01);
+}
+
+TEST(SlantReadout, MovingRadarAndFogStillDecode) {
+  Scene s;
+  s.tags.push_back(sceneTag("tag", "11000101"));
+  s.velocity = Vec3(5.0, 5.0, 0.0);  // MilliSign 7.3.4 flew up to 10 m/s
+  s.atmospheric_loss_db_per_m = weatherLoss("fog");
+  SlantRun run;
+  run.frames = 4;
+  const SlantReadout r = readSlant(radarPreset("ti-iwr1443"), s, SlantProcessing{}, 12.0, 45 * kDeg, 0.0, run);
+  const TagReadout& t = r.tags.front();
+  std::printf("  7 m/s in fog: decoded %s rate %.2f SNR %.1f dB range err %.2f mm\n", t.decoded.c_str(), t.detection_rate,
+              t.snr_db, t.range_error_m * 1e3);
+  EXPECT_EQ(t.decoded, "11000101");
+  EXPECT_GE(t.detection_rate, 0.75);
+  // Range-Doppler coupling: 2 v_r / lambda shifts the beat by v_r f_c T_c / B of range (a few mm).
+  EXPECT_LT(t.range_error_m, 0.02);
+}
+
+TEST(SlantReadout, SandGroundClutterKeepsTheTagAbove) {
+  Scene s;
+  s.tags.push_back(sceneTag("tag", "11000101"));
+  GroundClutter g;
+  g.surface = "sand";
+  g.gamma = groundGamma("sand");
+  g.extent = 2.0;
+  g.cell = 0.05;
+  s.ground = g;
+  SlantRun run;
+  run.frames = 2;
+  const SlantReadout r = readSlant(radarPreset("ti-iwr1443"), s, SlantProcessing{}, 5.0 * std::sqrt(2.0), 45 * kDeg, 0.0, run);
+  const TagReadout& t = r.tags.front();
+  std::printf("  on sand: decoded %s rate %.2f SNR %.1f dB\n", t.decoded.c_str(), t.detection_rate, t.snr_db);
+  EXPECT_EQ(t.decoded, "11000101");
+}
+
+}  // namespace
+}  // namespace tagforge::readout
