@@ -9,6 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -129,6 +130,66 @@ static void forwardBackward(Eigen::MatrixXcd& R) {
     }
 }
 
+// Smallest n >= target of the form 2^a 3^b 5^c (sizes FFTW handles with its fast codelets).
+static int fftSize(int target) {
+  for (int n = std::max(target, 1);; ++n) {
+    int m = n;
+    for (int f : {2, 3, 5})
+      while (m % f == 0) m /= f;
+    if (m == 1) return n;
+  }
+}
+
+// R(0, j), j < M (unnormalised sums over all sequences), see autocorrelation().
+static void firstRowByFft(const IfCube& cube, int M, Eigen::MatrixXcd& R) {
+  const int N = cube.samples;
+  const int K = N - M + 1;
+  const int S = cube.sequences();
+  const int nfft = fftSize(N + M - 1);
+  const std::size_t nf = std::size_t(nfft);
+  fftw_complex* buf = fftw_alloc_complex(nf);
+  if (!buf) throw std::bad_alloc();
+  fftw_plan fwd, inv;
+  {
+    std::lock_guard<std::mutex> lock(fftwPlannerMutex());
+    fwd = fftw_plan_dft_1d(nfft, buf, buf, FFTW_FORWARD, FFTW_ESTIMATE);
+    inv = fftw_plan_dft_1d(nfft, buf, buf, FFTW_BACKWARD, FFTW_ESTIMATE);
+  }
+  cd* b = reinterpret_cast<cd*>(buf);
+  std::vector<double> power(nf, 0.0);
+  // Tail sums t(j) in real arithmetic (no __muldc3).
+  std::vector<double> tail_re(std::size_t(M), 0.0), tail_im(std::size_t(M), 0.0);
+  for (int s = 0; s < S; ++s) {
+    const cd* x = cube.data.data() + std::size_t(s) * std::size_t(N);
+    std::copy(x, x + N, b);
+    std::fill(b + N, b + nfft, cd(0.0, 0.0));
+    fftw_execute(fwd);
+    for (std::size_t f = 0; f < nf; ++f) power[f] += b[f].real() * b[f].real() + b[f].imag() * b[f].imag();
+    for (int j = 0; j + 1 < M; ++j) {
+      double re = 0.0, im = 0.0;
+      for (int k = K; k + j < N; ++k) {
+        // x[k] conj(x[k + j])
+        const cd u = x[k], v = x[k + j];
+        re += u.real() * v.real() + u.imag() * v.imag();
+        im += u.imag() * v.real() - u.real() * v.imag();
+      }
+      tail_re[std::size_t(j)] += re;
+      tail_im[std::size_t(j)] += im;
+    }
+  }
+  for (std::size_t f = 0; f < nf; ++f) b[f] = cd(power[f], 0.0);
+  fftw_execute(inv);  // b[j] = nfft sum_s sum_k x_s[k + j] conj(x_s[k]) = nfft conj(c(j))
+  {
+    std::lock_guard<std::mutex> lock(fftwPlannerMutex());
+    fftw_destroy_plan(fwd);
+    fftw_destroy_plan(inv);
+  }
+  const double scale = 1.0 / double(nfft);
+  for (int j = 0; j < M; ++j)
+    R(0, j) = cd(b[j].real() * scale - tail_re[std::size_t(j)], -b[j].imag() * scale - tail_im[std::size_t(j)]);
+  fftw_free(buf);
+}
+
 Eigen::MatrixXcd autocorrelation(const IfCube& cube, int order, bool forward_backward) {
   checkCube(cube);
   checkOrder(cube, order);
@@ -138,16 +199,19 @@ Eigen::MatrixXcd autocorrelation(const IfCube& cube, int order, bool forward_bac
   const int S = cube.sequences();
   using Eigen::Index;
 
-  // First row R(0, j) = sum_s sum_k x_s[k] conj(x_s[k + j]), directly.
+  // First row R(0, j) = sum_s sum_{k<K} x_s[k] conj(x_s[k + j]) = c(j) - t(j): the full lag-j
+  // autocorrelation c(j) = sum_s sum_{k <= N-1-j} x_s[k] conj(x_s[k + j]) from the power spectrum
+  // summed over the sequences (one FFT per sequence, one inverse FFT, no circular wrap for
+  // nfft >= N + M - 1), minus the tail t(j) = sum_s sum_{k=K}^{N-1-j} x_s[k] conj(x_s[k + j])
+  // (M - 1 - j terms per sequence). O(S (nfft log nfft + M^2)) instead of O(S M K) directly.
   Eigen::MatrixXcd R = Eigen::MatrixXcd::Zero(M, M);
+  firstRowByFft(cube, M, R);
   // Correction D = T T^H - H H^H with H(i, s) = x_s[i], T(i, s) = x_s[i + K], i < M - 1, so that
   // R(i + 1, j + 1) = R(i, j) + D(i, j) (one window slide along each diagonal).
   // Stored transposed (S x (M-1)) so that the S values of one row index are contiguous.
   Eigen::MatrixXcd Ht(S, M - 1), Tt(S, M - 1);
   for (int s = 0; s < S; ++s) {
     const cd* x = cube.data.data() + std::size_t(s) * std::size_t(N);
-    Eigen::Map<const Eigen::VectorXcd> x0(x, K);
-    for (int j = 0; j < M; ++j) R(0, j) += Eigen::Map<const Eigen::VectorXcd>(x + j, K).dot(x0);
     Ht.row(s) = Eigen::Map<const Eigen::RowVectorXcd>(x, M - 1);
     Tt.row(s) = Eigen::Map<const Eigen::RowVectorXcd>(x + K, M - 1);
   }
