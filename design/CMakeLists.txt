@@ -16,6 +16,7 @@ add_library(tagforge_design
   rules/footprint.cpp
   rules/height.cpp
   rules/solid.cpp
+  rules/readout.cpp
   junit.cpp)
 add_library(tagforge::design ALIAS tagforge_design)
 target_link_libraries(tagforge_design PUBLIC tagforge::em tagforge::geometry tagforge::readout tagforge::core tagforge::solid

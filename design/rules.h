@@ -51,6 +51,9 @@ struct CheckOptions {
   double min_edge_lambdas = 4.0;
   double rays_per_lambda = 10.0;
   int max_bounces = 10;
+  bool run_readout = true;        // the readout rule simulates the slant-range readout
+  int readout_frames = 8;
+  double readout_min_rate = 0.9;  // MilliSign Fig. 11d's boundary
 };
 
 struct CheckInput {
@@ -81,6 +84,7 @@ RuleResult ruleFraming(const CheckInput& in);
 RuleResult ruleFootprint(const CheckInput& in);
 RuleResult ruleHeight(const CheckInput& in);
 RuleResult ruleSolid(const CheckInput& in);
+RuleResult ruleReadout(const CheckInput& in);  // readout.cpp: slant-range decode over the read region
 
 // All rules in the order of the table above (operating-range and link-budget are skipped,
 // i.e. not listed, when options.run_em is false; solid likewise with run_solid).

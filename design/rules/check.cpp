@@ -161,6 +161,7 @@ std::vector<RuleResult> checkDesign(const CheckInput& in) {
     out.push_back(ruleOperatingRange(in, rcs));
     out.push_back(ruleLinkBudget(in, rcs));
   }
+  if (in.options.run_readout) out.push_back(ruleReadout(in));
   out.push_back(ruleFraming(in));
   out.push_back(ruleFootprint(in));
   out.push_back(ruleHeight(in));

@@ -403,3 +403,69 @@ TEST_F(Cli, CheckPassingAndFailingDesignsExitCodesJsonAndJunit) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("the folder for the JUnit file does not exist"), std::string::npos) << r.err;
 }
+
+// ---- readout slant
+TEST_F(Cli, ReadoutSlantAtDecodesAndPrintsTheIssueKeys) {
+  const std::string spec = std::string(TAGFORGE_SOURCE_DIR) + "/examples/millisign_8bit.json";
+  const RunResult r = run("readout slant " + spec + " --at 12.6,45,0 --frames 4 --seed 2 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  for (const char* key : {"decoded", "expected", "detection_rate", "snr_db", "ber", "range_error_m", "azimuth_error_deg",
+                          "elevation_error_deg", "frames"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["decoded"], "11000101");
+  EXPECT_EQ(j["expected"], "11000101");
+  EXPECT_EQ(j["frames"], 4);
+  EXPECT_LT(j["range_error_m"].get<double>(), 0.01);
+  // Same seed, same numbers.
+  const RunResult again = run("readout slant " + spec + " --at 12.6,45,0 --frames 4 --seed 2 --json");
+  EXPECT_EQ(Json::parse(again.out)["snr_db"], j["snr_db"]);
+}
+
+TEST_F(Cli, ReadoutSlantFftBaselineFailsTheDecodeCheck) {
+  const std::string spec = std::string(TAGFORGE_SOURCE_DIR) + "/examples/millisign_8bit.json";
+  const RunResult r = run("readout slant " + spec + " --at 12.6,45,0 --frames 2 --engine fft --json");
+  EXPECT_EQ(r.code, 1) << "exit 1: the decode the user asked for failed\n" << r.err;
+  EXPECT_NE(Json::parse(r.out)["decoded"], "11000101");
+}
+
+TEST_F(Cli, ReadoutSlantMapWritesCsvAndIsThreadCountIndependent) {
+  const std::string spec = std::string(TAGFORGE_SOURCE_DIR) + "/examples/millisign_8bit.json";
+  const fs::path a = dir_ / "map1.csv", b = dir_ / "map2.csv";
+  const std::string args = "readout slant " + spec + " --range 10 --theta 40:50:10 --phi -5:5:10 --frames 2 -o ";
+  ASSERT_EQ(run(args + a.string()).code, 0);
+  const RunResult r2 = run("-q " + args + b.string());
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  const std::string csv = slurp(a);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "range_m,theta_deg,phi_deg,tag,expected,decoded,detection_rate,snr_db,ber,range_error_m,azimuth_error_deg,"
+            "elevation_error_deg,frames");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4);
+  // OMP_NUM_THREADS=1 gives the same bytes.
+  const fs::path c = dir_ / "map3.csv";
+  const std::string cmd = "OMP_NUM_THREADS=1 " + std::string(TAGFORGE_CLI) + " -q " + args + c.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_EQ(slurp(c), csv);
+  EXPECT_EQ(slurp(b), csv);
+}
+
+TEST_F(Cli, ReadoutSlantBadInputExits2WithoutOutput) {
+  const std::string spec = std::string(TAGFORGE_SOURCE_DIR) + "/examples/millisign_8bit.json";
+  const fs::path scene = write("scene.json", R"({"points": [{"position": [0, 0, 1], "rcs": "10 dBsm", "colour": 1}]})");
+  const fs::path map = dir_ / "map.csv";
+  RunResult r = run("readout slant " + spec + " --range 10 --theta 45 --phi 0 --scene " + scene.string() + " -o " + map.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(scene.string() + ": /points/0/colour"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(map));
+  const fs::path proc = write("proc.json", R"({"rootmusic": {"order": 600}})");
+  r = run("readout slant " + spec + " --at 10,45,0 --processing " + proc.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("/rootmusic/order"), std::string::npos) << r.err;
+  r = run("readout slant " + spec + " --at 10,45");
+  EXPECT_EQ(r.code, 2) << r.err;
+  const fs::path plate = write("plate.json", R"({"type": "plate", "width": "100 mm", "height": "50 mm"})");
+  r = run("readout slant " + plate.string() + " --at 10,45,0");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("cr_array_tag"), std::string::npos) << r.err;
+  EXPECT_EQ(run("readout slant --help").code, 0);
+}

@@ -29,9 +29,9 @@ bool contains(const std::string& s, const std::string& sub) { return s.find(sub)
 
 TEST(CheckExamples, PassingDesignPassesEveryRule) {
   const std::vector<RuleResult> rs = checkDesign(passInput());
-  ASSERT_EQ(rs.size(), 9u);
+  ASSERT_EQ(rs.size(), 10u);
   const std::vector<std::string> ids = {"cr-size", "pitch", "overlap", "operating-range", "link-budget",
-                                        "framing", "footprint", "height", "solid"};
+                                        "readout", "framing", "footprint", "height", "solid"};
   for (size_t i = 0; i < ids.size(); ++i) {
     EXPECT_EQ(rs[i].id, ids[i]);
     EXPECT_TRUE(rs[i].pass) << rs[i].id << ": " << rs[i].message;
@@ -39,11 +39,12 @@ TEST(CheckExamples, PassingDesignPassesEveryRule) {
   }
 }
 
-TEST(CheckExamples, FailingDesignFailsPitchAndFraming) {
+TEST(CheckExamples, FailingDesignFailsPitchFramingAndReadout) {
   const std::vector<RuleResult> rs = checkDesign(loadDesignForCheck(example("design_fail.json")));
-  ASSERT_EQ(rs.size(), 9u);
+  ASSERT_EQ(rs.size(), 10u);
   for (const auto& r : rs) {
-    const bool expectFail = r.id == "pitch" || r.id == "framing";
+    // The readout rule fails too: the first bit is a '0', so the decoder's framing is off.
+    const bool expectFail = r.id == "pitch" || r.id == "framing" || r.id == "readout";
     EXPECT_EQ(r.pass, !expectFail) << r.id << ": " << r.message;
   }
   const RuleResult& p = byId(rs, "pitch");
