@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the bundled example (the MilliSign 8-bit tag): install the Debian packages,
-# build, write the EM surface and the fabrication solid, and print the tag's summary.
+# build, write the EM surface and the fabrication solid, print the tag's summary, design a tag from
+# requirements, compute an RCS cut, and simulate the radar reading the tag.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -15,5 +16,9 @@ $tf info examples/millisign_8bit.json --solid
 $tf design examples/requirements_millisign.json -o out/design
 # Elevation cut of the tag's monostatic RCS at 79 GHz (SBR, 10 rays per wavelength).
 $tf rcs examples/millisign_8bit.json --freq 79GHz --theta 0:90:1 --phi 0 --pol VV,HH -o out/millisign_8bit_rcs_phi0.csv
+# Slant-range readout (MilliSign Sec. 7.2.1): the 8-bit tag from (12.6 m, 45 deg, 0 deg), 32 frames,
+# Root-MUSIC + DBSCAN; then the designed tag's readability map over part of the read region.
+$tf readout slant examples/millisign_8bit.json --at 12.6,45,0 --frames 32 --json > out/readout_12p6m.json
+$tf readout slant out/design/design.json --range 10 --theta 30:60:10 --phi -10:10:10 --frames 8 -o out/design/readability.csv
 echo "outputs in out/: EM surface (metres) millisign_8bit.stl/.glb, fabrication solid (mm) millisign_8bit_solid_mm.stl," \
-     "RCS map millisign_8bit_rcs_phi0.csv (+ .json sidecar), design/ (design.json, tag.json, meshes, maps)" >&2
+     "RCS map millisign_8bit_rcs_phi0.csv (+ .json sidecar), design/ (design.json, tag.json, meshes, maps, readability.csv), readout_12p6m.json" >&2
