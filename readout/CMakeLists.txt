@@ -11,7 +11,11 @@ add_library(tagforge_readout
   synth.cpp
   slant.cpp
   readability.cpp
-  direct.cpp)
+  direct.cpp
+  fsk_radar.cpp
+  fsk_synth.cpp
+  fsk_process.cpp
+  localize.cpp)
 add_library(tagforge::readout ALIAS tagforge_readout)
 target_link_libraries(tagforge_readout PUBLIC tagforge::core tagforge::geometry tagforge::em Eigen3::Eigen
   PRIVATE tagforge::warnings PkgConfig::FFTW3 nanoflann::nanoflann OpenMP::OpenMP_CXX)
