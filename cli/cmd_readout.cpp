@@ -25,6 +25,7 @@
 #include "design/rules.h"
 #include "em/rcs_map.h"
 #include "geometry/spec.h"
+#include "readout/fsk_scenario.h"
 #include "readout/readability.h"
 #include "readout/slant.h"
 
@@ -103,7 +104,77 @@ Action registerReadout(CLI::App& app) {
   slant->add_flag("--direct-sbr", o->directSbr, "Tags from a direct SBR run of the whole tag mesh (stepped-frequency response) instead of one point per CR");
   slant->add_option("--direct-frequencies", o->directFrequencies, "With --direct-sbr: SBR frequencies across the sweep (default 129)")->check(CLI::Range(2, 4096));
   slant->add_flag("--json", o->json, "Print the results as one JSON object on stdout");
-  return [o, slant]() {
+  struct FskOpts {
+    std::string scenario, estimator;
+    int trials = 1;
+    uint64_t seed = 1;
+    bool noFmElimination = false, json = false;
+  };
+  auto fo = std::make_shared<FskOpts>();
+  CLI::App* fsk = cmd->add_subcommand("fsk", "Hawkeye HD-FMCW ranging and localization of FSK-modulated (Van Atta) tags");
+  fsk->add_option("SCENARIO", fo->scenario, "Scenario JSON (readout/fsk_scenario.h): radars, tags, clutter, mode")->required();
+  fsk->add_option("--trials", fo->trials, "Independent noisy interrogations (errors pooled)")->check(CLI::Range(1, 100000));
+  fsk->add_option("--seed", fo->seed, "Noise seed");
+  fsk->add_option("--estimator", fo->estimator, "paper (zero-pad 128 T, peak) or refined (default: Newton-refined DTFT peak)");
+  fsk->add_flag("--no-fm-elimination", fo->noFmElimination, "Trust the nominal f_m instead of detecting it (Hawkeye Fig. 20's baseline)");
+  fsk->add_flag("--json", fo->json, "Print the results as one JSON object on stdout");
+  return [o, slant, fsk, fo]() {
+    if (fsk->parsed()) {
+      readout::FskScenario sc = readout::loadFskScenario(fo->scenario);
+      if (!fo->estimator.empty()) {
+        if (fo->estimator == "paper") sc.processing.estimator = readout::FrEstimator::Paper;
+        else if (fo->estimator == "refined") sc.processing.estimator = readout::FrEstimator::Refined;
+        else throw InputError("--estimator", "", "expected paper or refined, got \"" + fo->estimator + "\"");
+      }
+      if (fo->noFmElimination) sc.processing.fm_elimination = false;
+      const readout::FskRunResult res = readout::runFskScenario(sc, fo->trials, fo->seed);
+      auto vecJson = [](const Eigen::VectorXd& v) -> Json {
+        if (v.size() == 0) return nullptr;
+        if (v.size() == 1) return v[0];
+        Json a = Json::array();
+        for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+        return a;
+      };
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "readout fsk %s: %s mode, %d of %d tags localized in every one of %d trials; median error %.3g mm, "
+                    "p90 %.3g mm; processing %.3g s (%d samples per interrogation and channel)",
+                    fo->scenario.c_str(), res.mode.c_str(), res.detected, res.total, res.trials, res.median_error_m * 1e3,
+                    res.p90_error_m * 1e3, res.seconds, res.interrogation_samples);
+      log::info(buf);
+      if (fo->json) {
+        Json tags = Json::array();
+        for (const auto& t : res.tags) {
+          Json j = {{"id", t.id},
+                    {"fm_hz", t.fm_hz},
+                    {"fm_nominal_hz", t.fm_nominal_hz},
+                    {"detected", t.detected},
+                    {"estimate_m", vecJson(t.estimate)},
+                    {"truth_m", vecJson(t.truth)},
+                    {"error_m", numberOrNull(t.error_m)},
+                    {"crb_range_m", t.crb_m},
+                    {"range_fft_error_m", t.range_fft_error_m},
+                    {"mobile", t.mobile}};
+          if (!t.track.empty()) {
+            Json tr = Json::array();
+            for (const auto& p : t.track) tr.push_back({{"t_s", p.t_s}, {"range_m", p.range_m}});
+            j["track"] = tr;
+          }
+          tags.push_back(j);
+        }
+        printJson({{"tags", tags},
+                   {"detected", res.detected},
+                   {"total", res.total},
+                   {"median_error_m", numberOrNull(res.median_error_m)},
+                   {"p90_error_m", numberOrNull(res.p90_error_m)},
+                   {"seconds", res.seconds},
+                   {"synthesis_seconds", res.synth_seconds},
+                   {"trials", res.trials},
+                   {"mode", res.mode},
+                   {"interrogation_samples", res.interrogation_samples}});
+      }
+      return res.detected == res.total ? 0 : 1;
+    }
     if (!slant->parsed()) return 2;
     const bool mapMode = !o->ranges.empty() || !o->thetas.empty() || !o->phis.empty();
     if (mapMode == !o->at.empty())

@@ -205,4 +205,17 @@ void ObjectReader::finish() const {
   }
 }
 
+std::array<double, 3> ObjectReader::triple(const std::string& key, Quantity q, bool unit_vector) {
+  const Json& a = raw(key);
+  if (!a.is_array() || a.size() != 3) fail(key, "expected an array of 3 values [x, y, z]");
+  std::array<double, 3> v{};
+  for (size_t i = 0; i < 3; ++i) v[i] = quantityValue(a[i], q, file_, jsonPointerChild(pointer(key), i));
+  if (unit_vector) {
+    const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(n > 1e-9)) fail(key, "must be a non-zero vector");
+    for (double& c : v) c /= n;
+  }
+  return v;
+}
+
 }  // namespace tagforge

@@ -2,6 +2,7 @@
 // Typed, path-aware reading of spec JSON. Every read is checked (type, unit, range) and every
 // key not read before finish() is an error reported with its JSON pointer, as pbrt rejects
 // unused parameters. Errors are InputError(file, pointer, message).
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -77,6 +78,8 @@ class ObjectReader {
   // Reads a dimensional value from any JSON node (used for arrays of quantities).
   static double quantityValue(const Json& v, Quantity q, const std::string& file,
                               const std::string& pointer, Bounds b = {});
+  // An array of 3 quantities [x, y, z] (required key); with unit_vector, normalised (zero is an error).
+  std::array<double, 3> triple(const std::string& key, Quantity q, bool unit_vector = false);
 
  private:
   const Json& j_;

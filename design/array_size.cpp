@@ -102,7 +102,6 @@ ArraySizeResult chooseArraySize(const Requirements& req, double a1, double a2, d
     geometry::CrArrayParams p;
     p.bits = "1";
     p.d_x = d_x;
-    p.n_y = r.n_y;
     p.p_y = p_y;
     p.a1 = a1;
     p.a2 = a2;
@@ -110,17 +109,41 @@ ArraySizeResult chooseArraySize(const Requirements& req, double a1, double a2, d
     p.tilt = tilt;
     p.base_thickness = req.fabrication.base_thickness;
     p.margin = req.fabrication.margin;
+    const Eigen::AlignedBox3d crBox = mountedCrBox(a1, a2, a3, tilt);
+    const double crWidth = crBox.max().y() - crBox.min().y();
+    // Rows the footprint allows: (n_y - 1) p_y + CR width + 2 margins <= max footprint y.
+    const int nFit = std::max(1, static_cast<int>(std::floor(
+                                     (req.fabrication.max_footprint_y - 2 * req.fabrication.margin - crWidth) / p_y + 1e-9)) + 1);
+    const int nCap = std::min(opt.max_n_y, std::max(nFit, r.n_y));
+    const int lawN = r.n_y;
+    // Off phi = 0 the rows do not add in phase and the n_y^2 law is optimistic: grow n_y until the
+    // SBR of the one-bit tag at the weakest look direction meets the threshold (or the footprint
+    // stops it).
+    for (int n = lawN; n <= nCap; ++n) {
+      p.n_y = n;
+      const em::SbrSolver solver(geometry::makeCrArrayTag(p), opt.sbr);
+      const auto amp = solver.solve({r.theta_worst, r.phi_worst}, std::nullopt, {radar.center_freq_hz});
+      r.n_y = n;
+      r.sigma_array_sbr_m2 = std::norm(amp[0][opt.pol]);
+      r.sbr_checked = true;
+      r.range_sbr_m = readout::maxRange(radar, r.sigma_array_sbr_m2, req.snr_threshold, r.gain, r.gain);
+      r.snr_sbr_db = readout::toDb(readout::snr(radar, r.sigma_array_sbr_m2, rmax, r.gain, r.gain));
+      if (r.snr_sbr_db >= readout::toDb(req.snr_threshold)) break;
+    }
+    r.sigma_array_law_m2 = double(r.n_y) * r.n_y * sigmaCr;
+    r.range_law_m = readout::maxRange(radar, r.sigma_array_law_m2, req.snr_threshold, r.gain, r.gain);
+    r.snr_law_db = readout::toDb(readout::snr(radar, r.sigma_array_law_m2, rmax, r.gain, r.gain));
+    if (r.n_y != lawN)
+      r.reason += "; the SBR check raised n_y from the law's " + std::to_string(lawN) + " to " + std::to_string(r.n_y);
+    if (r.snr_sbr_db < readout::toDb(req.snr_threshold))
+      r.reason += "; NOT MET: even " + std::to_string(r.n_y) + " rows (the footprint's limit " + std::to_string(nFit) +
+                  ") give an SBR-checked SNR below the threshold at the weakest look direction";
+    p.n_y = r.n_y;
     const em::SbrSolver solver(geometry::makeCrArrayTag(p), opt.sbr);
-    const auto amp = solver.solve({r.theta_worst, r.phi_worst}, std::nullopt, {radar.center_freq_hz});
-    r.sigma_array_sbr_m2 = std::norm(amp[0][opt.pol]);
-    r.sbr_checked = true;
-    r.range_sbr_m = readout::maxRange(radar, r.sigma_array_sbr_m2, req.snr_threshold, r.gain, r.gain);
-    r.snr_sbr_db = readout::toDb(readout::snr(radar, r.sigma_array_sbr_m2, rmax, r.gain, r.gain));
     const auto amp0 = solver.solve({r.theta_worst, 0.0}, std::nullopt, {radar.center_freq_hz});
     r.sigma_array_sbr_phi0_m2 = std::norm(amp0[0][opt.pol]);
     r.range_sbr_phi0_m = readout::maxRange(radar, r.sigma_array_sbr_phi0_m2, req.snr_threshold, r.gain, r.gain);
-    const Eigen::AlignedBox3d cr = mountedCrBox(a1, a2, a3, tilt);
-    const double extentY = (r.n_y - 1) * p_y + (cr.max().y() - cr.min().y());
+    const double extentY = (r.n_y - 1) * p_y + crWidth;
     r.far_field_m = 2 * extentY * extentY / radar.wavelength();
     std::snprintf(buf, sizeof buf,
                   "; SBR of the one-bit tag with %d rows at p_y %.1f mm there: %.2f dBsm (%+.2f dB vs the n_y^2 law), "

@@ -80,17 +80,8 @@ FskRadar parseFskRadar(ObjectReader& r) {
   p.rx_count = static_cast<int>(r.integer("rx_count", p.rx_count, Bounds::closed(1, 16)));
   auto vec = [&](const std::string& key, Eigen::Vector3d def, bool unit) {
     if (!r.has(key)) return def;
-    const Json& a = r.raw(key);
-    if (!a.is_array() || a.size() != 3) r.fail(key, "expected [x, y, z]");
-    Eigen::Vector3d v;
-    for (size_t i = 0; i < 3; ++i)
-      v[Eigen::Index(i)] = ObjectReader::quantityValue(a[i], unit ? Quantity::Dimensionless : Quantity::Length, r.file(),
-                                                       jsonPointerChild(r.pointer(key), i));
-    if (unit) {
-      if (!(v.norm() > 1e-9)) r.fail(key, "must be a non-zero vector");
-      v.normalize();
-    }
-    return v;
+    const auto t = r.triple(key, unit ? Quantity::Dimensionless : Quantity::Length, unit);
+    return Eigen::Vector3d(t[0], t[1], t[2]);
   };
   p.position = vec("position", p.position, false);
   p.boresight = vec("boresight", p.boresight, true);

@@ -2,6 +2,7 @@
 #include "readout/scene.h"
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <stdexcept>
 
@@ -21,19 +22,13 @@ constexpr double kC = 299792458.0;
 double sincx(double x) { return std::abs(x) < 1e-12 ? 1.0 : std::sin(x) / x; }
 
 Vec3 readVec3(ObjectReader& r, const std::string& key, Quantity q) {
-  const Json& a = r.raw(key);
-  const std::string ptr = r.pointer(key);
-  if (!a.is_array() || a.size() != 3) throw InputError(r.file(), ptr, "expected an array of 3 values [x, y, z]");
-  Vec3 v;
-  for (size_t i = 0; i < 3; ++i)
-    v[static_cast<Eigen::Index>(i)] = ObjectReader::quantityValue(a[i], q, r.file(), jsonPointerChild(ptr, i));
-  return v;
+  const auto t = r.triple(key, q);
+  return {t[0], t[1], t[2]};
 }
 
 Vec3 readUnit(ObjectReader& r, const std::string& key) {
-  const Vec3 v = readVec3(r, key, Quantity::Dimensionless);
-  if (!(v.norm() > 1e-9)) r.fail(key, "must be a non-zero vector");
-  return v.normalized();
+  const auto t = r.triple(key, Quantity::Dimensionless, true);
+  return {t[0], t[1], t[2]};
 }
 
 // Look direction (theta, phi) of `radar` seen from `point`, in the frame of worldFromTag.
@@ -166,7 +161,11 @@ Scene parseScene(const Json& j, const std::string& file) {
       const Json& sj = t.raw("spec");
       geometry::Spec spec;
       if (sj.is_string()) {
-        spec = geometry::loadSpec(sj.get<std::string>());
+        // Relative to the scene file's folder.
+        std::filesystem::path sp(sj.get<std::string>());
+        if (!sp.is_absolute() && !std::filesystem::path(file).parent_path().empty())
+          sp = std::filesystem::path(file).parent_path() / sp;
+        spec = geometry::loadSpec(sp.string());
       } else {
         spec = geometry::parseSpec(sj, file);
       }

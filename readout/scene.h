@@ -17,7 +17,7 @@
 // | weather                    | -     | "clear"        | "clear" | "fog" (2 dB/100 m) | "heavy_rain" (3.2 dB/100 m) |
 // | atmospheric_loss           | dB/m  | from weather   | [0, 1] one-way specific attenuation (MilliSign 7.3.3) |
 // | noise                      | -     | true           | thermal noise k T B_n F per complex sample      |
-// | tags[i].spec               | -     | -              | cr_array_tag spec object or a path to one       |
+// | tags[i].spec               | -     | -              | cr_array_tag spec object or a path (relative to the scene file) |
 // | tags[i].transform          | -     | identity       | worldFromTag: {"rotate_deg", "translate"}       |
 // | points[i].position         | m     | -              | [x, y, z] clutter point scatterer               |
 // | points[i].rcs              | dBsm  | -              | [-100, 60] dBsm (a number is m^2)               |
