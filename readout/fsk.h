@@ -167,9 +167,16 @@ struct LocalizeResult {
   bool converged = false;
 };
 
-// Multilateration: minimise sum ((|x - p_i| - r_i) / sigma_i)^2 over x (dimension = anchors' rows
-// dimension, 2 or 3) by Levenberg-Marquardt from `initial` (the mirror ambiguity of 2 anchors in
-// 2-D / 3 in 3-D is resolved by the initial guess's side).
+// Multilateration: minimise sum ((|x - p_i| - r_i) / sigma_i)^2 over x by Levenberg-Marquardt
+// from `initial`. Dimension d = initial.size() (2 or 3); every anchor has d components; >= d anchors;
+// sigmas > 0 (m), ranges >= 0 (m). When the anchors span only a line (2-D) / plane (3-D), always the
+// case for exactly d anchors, the mirror ambiguity is resolved by the initial guess's side: the
+// iterates never cross that line/plane. covariance = (J^T J)^-1 of the sigma-weighted Jacobian at the
+// solution (m^2); rms_residual_m is unweighted. Throws std::invalid_argument for inconsistent sizes,
+// d not 2/3, too few anchors, sigma <= 0, non-finite input, anchors spanning < d-1 dimensions, the
+// guess at an anchor or on the anchors' line/plane (mirror case). Degeneracy at the solution
+// (singular J^T J, e.g. on the anchors' line/plane) or no convergence in 100 iterations gives
+// converged = false (covariance +inf when singular).
 LocalizeResult multilaterate(const std::vector<Eigen::VectorXd>& anchors, const std::vector<double>& ranges,
                              const std::vector<double>& sigmas, const Eigen::VectorXd& initial);
 
@@ -178,7 +185,10 @@ LocalizeResult multilaterate(const std::vector<Eigen::VectorXd>& anchors, const 
 // and sigma_theta.
 LocalizeResult rangeAngle2d(double r, double theta, double sigma_r, double sigma_theta);
 
-// Angle of arrival (rad) from the per-channel phasors of a lambda/2 line (phase step pi sin(theta)).
+// Angle of arrival (rad, in [-pi/2, pi/2]) from the per-channel phasors of a lambda/2 line. Convention:
+// channel q sits at +q lambda/2 along array_axis and sees a target at theta (from boresight toward
+// array_axis) with phase e^{+j pi q sin(theta)}; estimate asin(clamp(arg(sum c_{q+1} conj(c_q)) / pi)).
+// Throws std::invalid_argument for fewer than 2 channels, non-finite or all-zero phasors.
 double angleOfArrival(const std::vector<cd>& rx_phasor);
 
 }  // namespace tagforge::readout
