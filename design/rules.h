@@ -54,6 +54,7 @@ struct CheckOptions {
   bool run_readout = true;        // the readout rule simulates the slant-range readout
   int readout_frames = 8;
   double readout_min_rate = 0.9;  // MilliSign Fig. 11d's boundary
+  double readout_step = 5.0 * 3.14159265358979323846 / 180.0;  // rad, readout rule grid
 };
 
 struct CheckInput {

@@ -1,7 +1,7 @@
 // Rule readout: the slant-range readout (readout/slant.h, Root-MUSIC + DBSCAN) decodes the tag at
-// the maximum range from every corner and edge midpoint of the required read region:
-//   points: theta in {theta_min, (theta_min + theta_max)/2, theta_max} x phi in {phi_min, 0 or the
-//   middle, phi_max} (deduplicated), r = max_range, K = readout_frames frames each (seed 1), the
+// the maximum range from every look angle of the required read region:
+//   grid: theta_min..theta_max x phi_min..phi_max in steps of at most readout_step (5 deg, ends
+//   included), r = max_range, K = readout_frames frames each (readability map seeds from 1), the
 //   CR amplitudes from SBR of the mounted CR per look direction, the requirements' radar;
 //   value = the lowest detection rate over the points; limit = readout_min_rate (0.9, the
 //   MilliSign Fig. 11d boundary); pass when value >= limit.
@@ -12,17 +12,23 @@
 #include <set>
 
 #include "design/rules.h"
-#include "readout/slant.h"
+#include "readout/readability.h"
 
 namespace tagforge::design {
 
 RuleResult ruleReadout(const CheckInput& in) {
   const Requirements& q = in.requirements;
   const ReadRegion& g = q.region;
-  std::vector<double> thetas = {g.theta_min, 0.5 * (g.theta_min + g.theta_max), g.theta_max};
-  std::vector<double> phis = {g.phi_min, (g.phi_min <= 0.0 && g.phi_max >= 0.0) ? 0.0 : 0.5 * (g.phi_min + g.phi_max),
-                              g.phi_max};
-  std::set<std::pair<long long, long long>> seen;
+  auto grid = [&](double lo, double hi) {
+    std::vector<double> v;
+    const int n = hi - lo <= 1e-12 ? 0 : std::max(1, static_cast<int>(std::ceil((hi - lo) / in.options.readout_step - 1e-9)));
+    for (int i = 0; i <= n; ++i) v.push_back(n == 0 ? lo : lo + (hi - lo) * i / n);
+    return v;
+  };
+  readout::ReadabilityGrid rg;
+  rg.ranges_m = {g.max_range};
+  rg.thetas = grid(g.theta_min, g.theta_max);
+  rg.phis = grid(g.phi_min, g.phi_max);
   readout::Scene scene;
   readout::SceneTag tag;
   tag.name = "tag";
@@ -38,9 +44,6 @@ RuleResult ruleReadout(const CheckInput& in) {
   r.id = "readout";
   r.unit = "";
   r.limit = in.options.readout_min_rate;
-  r.value = 1.0;
-  std::string worst;
-  int points = 0;
   if (g.max_range >= q.radar.maxUnaliasedRange()) {
     r.value = 0.0;
     r.pass = false;
@@ -48,23 +51,23 @@ RuleResult ruleReadout(const CheckInput& in) {
                 ruleFmt("%.2f", q.radar.maxUnaliasedRange()) + " m";
     return r;
   }
-  for (double th : thetas)
-    for (double ph : phis) {
-      if (!seen.insert({std::llround(th * 1e9), std::llround(ph * 1e9)}).second) continue;
-      ++points;
-      const readout::SlantReadout res = readout::readSlant(q.radar, scene, proc, g.max_range, th, ph, run);
-      const readout::TagReadout& t = res.tags.front();
-      if (t.detection_rate < r.value || worst.empty()) {
-        if (t.detection_rate < r.value || worst.empty()) r.value = std::min(r.value, t.detection_rate);
-        worst = "theta " + ruleFmt("%.1f", radToDeg(th)) + " deg, phi " + ruleFmt("%.1f", radToDeg(ph)) +
-                " deg: rate " + ruleFmt("%.3g", t.detection_rate) + ", SNR " + ruleFmt("%.1f", t.snr_db) +
-                " dB, decoded \"" + t.decoded + "\"";
-      }
-    }
+  const std::vector<readout::SlantReadout> rows = readout::readabilityMap(q.radar, scene, proc, rg, run);
+  const readout::SlantReadout* worst = nullptr;
+  int below = 0;
+  for (const auto& row : rows) {
+    if (!worst || row.tags[0].detection_rate < worst->tags[0].detection_rate) worst = &row;
+    below += row.tags[0].detection_rate < r.limit - 1e-12 ? 1 : 0;
+  }
+  const readout::TagReadout& t = worst->tags[0];
+  r.value = t.detection_rate;
   r.pass = r.value >= r.limit - 1e-12;
   r.message = "lowest detection rate " + ruleFmt("%.3g", r.value) + (r.pass ? " >= " : " < ") + ruleFmt("%.3g", r.limit) +
-              " over " + std::to_string(points) + " look positions at " + ruleFmt("%.2f", g.max_range) + " m (" +
-              std::to_string(run.frames) + " frames each, Root-MUSIC + DBSCAN); worst " + worst;
+              " over " + std::to_string(rows.size()) + " look angles (theta x phi grid, " +
+              ruleFmt("%.3g", radToDeg(in.options.readout_step)) + " deg, ends included) at " +
+              ruleFmt("%.2f", g.max_range) + " m, " + std::to_string(run.frames) +
+              " frames each (Root-MUSIC + DBSCAN); " + std::to_string(below) + " below the limit; worst theta " +
+              ruleFmt("%.1f", radToDeg(worst->theta)) + " deg, phi " + ruleFmt("%.1f", radToDeg(worst->phi)) +
+              " deg: SNR " + ruleFmt("%.1f", t.snr_db) + " dB, decoded \"" + t.decoded + "\"";
   return r;
 }
 
