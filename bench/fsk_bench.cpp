@@ -6,7 +6,8 @@
 //   BM_FskProcess/1024: 1024 IDs filling the offsets of the whole 1/T span (f_m = 100 kHz + i / (N T),
 //                       i = 1..1024, no guard): the processing load of Hawkeye's full ID space
 //   BM_FskSynthesize/100: the synthesis of the 100-tag interrogation, for reference.
-// Counters: ms_per_interrogation, tags_per_s (items_per_second), samples (N N_s per channel).
+// Counters: time_per_interrogation (seconds; the console prints e.g. "2.8ms"), tags/s
+// (items_per_second), samples (N N_s per channel); the label states the interrogation size.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -59,8 +60,8 @@ void BM_FskProcess(benchmark::State& state) {
     benchmark::DoNotOptimize(e.data());
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(f.fm.size()));
-  state.counters["ms_per_interrogation"] =
-      benchmark::Counter(1e3 * double(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["time_per_interrogation"] =
+      benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["samples"] = double(f.x[0].size());
   state.SetLabel("tinyrad 1025 chirps x 32 samples, " + std::to_string(f.fm.size()) + " tags");
 }
@@ -78,8 +79,8 @@ void BM_FskSynthesize(benchmark::State& state) {
     auto x = tr::synthesizeInterrogation(f.radar, f.tags, {}, {});
     benchmark::DoNotOptimize(x.data());
   }
-  state.counters["ms_per_interrogation"] =
-      benchmark::Counter(1e3 * double(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["time_per_interrogation"] =
+      benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel("tinyrad, " + std::to_string(fm.size()) + " tags, 3 harmonics, noise");
 }
 BENCHMARK(BM_FskSynthesize)->Arg(100)->Unit(benchmark::kMillisecond);

@@ -85,7 +85,8 @@ struct FskTag {
   double ppm_per_k = 0.0;         // temperature coefficient
   double delta_t_k = 0.0;         // temperature offset from the calibration point
   cd s0 = 0.0, s1 = 1.0;          // complex scattering amplitudes of the two states (sigma = |s|^2)
-  int harmonics = 7;              // odd harmonics of the square wave synthesised (1, 3, ..., harmonics)
+  int harmonics = 7;              // odd harmonics of the square wave synthesised (1, 3, ..., harmonics);
+                                  // 0: the exact sampled square wave (all harmonics, aliased)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s (constant over the interrogation)
   double actualFm() const { return fm_hz * (1.0 + 1e-6 * (ppm + ppm_per_k * delta_t_k)); }

@@ -136,7 +136,7 @@ struct Work {
   FftBuf line;  // N_s
 };
 
-// Frequency (Hz, in [-0.05 fs, 0.95 fs)) of the tone in the one-period signals y (one per channel).
+// Frequency (Hz, in [-1.5 f_s / N_s, f_s - 1.5 f_s / N_s)) of the tone in the one-period signals y (one per channel).
 double estimateTone(const std::vector<std::vector<cd>>& y, double fs, const FskProcessParams& params, Work& w) {
   const int ns = int(y[0].size());
   const int M = 4 * ns;
@@ -148,7 +148,7 @@ double estimateTone(const std::vector<std::vector<cd>>& y, double fs, const FskP
   }
   const int i0 = int(std::max_element(pw.begin(), pw.end()) - pw.begin());
   double f = i0 * fs / M;
-  if (f >= 0.95 * fs) f -= fs;
+  if (f >= fs - 1.5 * fs / ns) f -= fs;  // beats in [-1.5 bins, f_s - 1.5 bins)
   const double bin = fs / ns;
   if (params.estimator == FrEstimator::Paper) {
     // The peak of the (paper_pad N_s)-point zero-padded spectrum: its grid around the coarse peak.

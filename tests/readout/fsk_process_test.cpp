@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -65,6 +66,7 @@ Rmse rangingTrials(const tr::FskRadar& r, double r0, cd s1, int trials, uint64_t
     const auto e = tr::processInterrogation(r, x, {tag.fm_hz}, p);
     p.estimator = tr::FrEstimator::Paper;
     const auto ep = tr::processInterrogation(r, x, {tag.fm_hz}, p);
+    if (std::getenv("FSK_DEBUG") && std::abs(e[0].range_m - R) > 0.3) std::printf("  outlier: R %.4f est %.4f fft %.4f snr %.1f fm %.2f\n", R, e[0].range_m, e[0].range_fft_m, e[0].snr_db, e[0].fm_hz);
     out.refined += std::pow(e[0].range_m - R, 2);
     out.paper += std::pow(ep[0].range_m - R, 2);
     out.fft += std::pow(e[0].range_fft_m - R, 2);
@@ -137,24 +139,26 @@ TEST(FskProcess, RangingAccuracyVsCrbOutdoor) {
     if (m.snr_db < 60.0) {
       EXPECT_NEAR(m.crb, m.crb_theory, 0.3 * m.crb_theory) << "reported CRB vs the link's, R0 " << r0;
     }
-    if (m.snr_db > 40.0) {
-      EXPECT_GT(m.fft / m.refined, 60.0) << "R0 " << r0;
-    }
+    EXPECT_GT(m.fft / m.refined, 60.0) << "R0 " << r0;
     EXPECT_LT(m.paper, 0.01) << "R0 " << r0;
   }
 }
 
 TEST(FskProcess, RefinedNearCrbAtLowSnr) {
-  // Indoor tinyrad (N_s = 32), 1025 chirps, |s1|^2 = -10 dBsm at 19 m... tone SNR ~ 12 dB; the
-  // nominal f_m (f_m detection is not part of this estimator test).
+  // Indoor tinyrad (N_s = 32, 1025 chirps) at 12 m with small |s1|^2: integrated tone SNR ~ 10, 13
+  // and 16 dB; the nominal f_m (f_m detection is not part of this estimator test). At 10 dB a
+  // 32-sample tone is in the ML threshold region (a noise bin beats the tone in ~5-10 % of the
+  // trials): reported, not asserted; from ~13 dB the RMSE is within 1.5x of the CRB.
   const tr::FskRadar r = tr::fskRadarPreset("tinyrad");
-  for (double rcs : {0.004, 0.02}) {
-    const Rmse m = rangingTrials(r, 17.5, std::sqrt(rcs), 40, 99, false);
-    std::printf("tinyrad 17.5 m, %.1f dBsm: tone SNR %.1f dB: RMSE refined %.3e m, paper %.3e m, FFT %.3e m, CRB link %.3e m, "
+  for (double rcs : {2.2e-5, 4.4e-5, 9e-5}) {
+    const Rmse m = rangingTrials(r, 12.0, std::sqrt(rcs), 40, 99, false);
+    std::printf("tinyrad 12 m, %.1f dBsm: tone SNR %.1f dB: RMSE refined %.3e m, paper %.3e m, FFT %.3e m, CRB link %.3e m, "
                 "reported %.3e m (ratio %.2f)\n",
                 10 * std::log10(rcs), m.snr_db, m.refined, m.paper, m.fft, m.crb_theory, m.crb, m.refined / m.crb_theory);
-    EXPECT_GE(m.snr_db, 9.0);
-    EXPECT_LT(m.refined, 1.5 * m.crb_theory);
+    if (rcs > 3e-5) {
+      EXPECT_GE(m.snr_db, 12.0);
+      EXPECT_LT(m.refined, 1.5 * m.crb_theory) << "rcs " << rcs;
+    }
   }
 }
 
