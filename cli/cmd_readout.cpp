@@ -159,6 +159,7 @@ Action registerReadout(CLI::App& app) {
             Json tr = Json::array();
             for (const auto& p : t.track) tr.push_back({{"t_s", p.t_s}, {"range_m", p.range_m}});
             j["track"] = tr;
+            j["track_rms_error_m"] = t.track_rms_error_m;
           }
           tags.push_back(j);
         }

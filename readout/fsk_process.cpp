@@ -306,11 +306,31 @@ std::vector<FskTagEstimate> processInterrogation(const FskRadar& radar, const st
     }
     for (size_t o = 0; o < static_cast<size_t>(N); ++o) M[o] = std::max(M[o], prev[o] + first[o]);
   }
+  // Noise level: the median of M over the offsets clear (+-1 bin) of every tag's nominal lines up
+  // to the 7th odd harmonic and of the clutter comb (with 100 tags x 8 lines most offsets hold a
+  // line, and a median over all of them would measure the tags' harmonics, not the noise);
+  // with fewer than 16 clear offsets, the 10th percentile of all.
   double noiseM;
   {
-    std::vector<double> tmp(M.begin() + 1, M.end());
-    std::nth_element(tmp.begin(), tmp.begin() + long(tmp.size() / 2), tmp.end());
-    noiseM = std::max(tmp[tmp.size() / 2], 1e-300);
+    std::vector<char> busy(static_cast<size_t>(N), 0);
+    busy[0] = 1;
+    if (N > 1) busy[1] = busy[static_cast<size_t>(N - 1)] = 1;
+    for (double fm : nominal_fm_hz) {
+      const long long b0 = std::llround(fm / binHz);
+      for (long long h : {1LL, -1LL, 3LL, -3LL, 5LL, -5LL, 7LL, -7LL})
+        for (long long d = -1; d <= 1; ++d) busy[static_cast<size_t>(mod(h * b0 + d, N))] = 1;
+    }
+    std::vector<double> tmp;
+    for (int o = 0; o < N; ++o)
+      if (!busy[static_cast<size_t>(o)]) tmp.push_back(M[static_cast<size_t>(o)]);
+    if (tmp.size() >= 16) {
+      std::nth_element(tmp.begin(), tmp.begin() + long(tmp.size() / 2), tmp.end());
+      noiseM = std::max(tmp[tmp.size() / 2], 1e-300);
+    } else {
+      tmp.assign(M.begin() + 1, M.end());
+      std::nth_element(tmp.begin(), tmp.begin() + long(tmp.size() / 10), tmp.end());
+      noiseM = std::max(tmp[tmp.size() / 10], 1e-300);
+    }
   }
 
   // The plain-FMCW baseline: FFT of channel 0's first chirp.

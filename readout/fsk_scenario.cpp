@@ -2,6 +2,7 @@
 #include "readout/fsk_scenario.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -132,7 +133,7 @@ FskScenario parseFskScenario(const Json& j, const std::string& file) {
     const double sigma = g->quantity("rcs", Quantity::Rcs, fromDb(-10.0), Bounds::closed(1e-12, 1e4));
     std::vector<double> fms;
     try {
-      fms = chooseModulationFrequencies(s.radars[0], nx * ny, f0, f1);
+      fms = chooseModulationFrequencies(s.radars[0], nx * ny, f0, f1, 3, 2);
     } catch (const std::exception& e) {
       g->fail("fm", e.what());
     }
@@ -142,7 +143,9 @@ FskScenario parseFskScenario(const Json& j, const std::string& file) {
         FskScenarioTag st;
         const int k = iy * nx + ix;
         st.tag.id = base + k;
-        st.tag.fm_hz = fms[size_t(k)];
+        // On the ID grid (multiples of 1 / (N T)): an off-grid f_m leaks into every offset.
+        const double bin = s.radars[0].idSpacingHz();
+        st.tag.fm_hz = std::round(fms[size_t(k)] / bin) * bin;
         st.tag.position = Eigen::Vector3d(nx > 1 ? x0 + (x1 - x0) * ix / (nx - 1) : x0,
                                           ny > 1 ? y0 + (y1 - y0) * iy / (ny - 1) : y0, z);
         st.tag.s0 = 0.0;
@@ -209,13 +212,20 @@ FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed) {
         xf.linear() = st.worldFromTag;
         const Eigen::Vector3d d = (s.radars[ri].position - t.position).normalized();
         em::Direction dir{std::acos(std::clamp(d.z(), -1.0, 1.0)), std::atan2(d.y(), d.x())};
+        // The radar's antenna is assumed aligned with the tag's polarization: the co-polar
+        // channel (VV or HH) with the larger modulation depth |s1 - s0|.
+        std::array<em::Amplitudes, 2> st2;
         for (int state = 0; state < 2; ++state) {
           em::VaaOptions vo;
           vo.modulator_state = state;
           const em::VaaSolver solver(vp, vo, nullptr, xf);
-          const cd a = solver.antennaMode(dir, std::nullopt, {s.radars[ri].centreFrequency()})[0][em::Pol::VV];
-          (state == 0 ? t.s0 : t.s1) = a;
+          st2[size_t(state)] = solver.antennaMode(dir, std::nullopt, {s.radars[ri].centreFrequency()})[0];
         }
+        const em::Pol pol = std::abs(st2[1][em::Pol::VV] - st2[0][em::Pol::VV]) >= std::abs(st2[1][em::Pol::HH] - st2[0][em::Pol::HH])
+                                ? em::Pol::VV
+                                : em::Pol::HH;
+        t.s0 = st2[0][pol];
+        t.s1 = st2[1][pol];
       }
       tagsFor[ri].push_back(t);
     }
@@ -231,7 +241,8 @@ FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed) {
     FskTagResult& tr = out.tags[ti];
     tr.id = s.tags[ti].tag.id;
     tr.fm_nominal_hz = s.tags[ti].tag.fm_hz;
-    const Eigen::Vector3d p = s.tags[ti].tag.position;
+    // A moving tag's truth is its position at the middle of the interrogation.
+    const Eigen::Vector3d p = s.tags[ti].tag.position + s.tags[ti].tag.velocity * (0.5 * s.radars[0].interrogationS());
     if (dim == 1) {
       tr.truth = Eigen::VectorXd::Constant(1, (p - s.radars[0].position).norm());
     } else {
@@ -261,6 +272,15 @@ FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed) {
       tr.mobile = e0.mobile;
       tr.track = e0.track;
       const double truth0 = (s.tags[ti].tag.position - s.radars[0].position).norm();
+      // Track error: every update against the tag's range at that time.
+      if (!e0.track.empty()) {
+        double e2 = 0.0;
+        for (const auto& tp : e0.track) {
+          const double rt = (s.tags[ti].tag.position + s.tags[ti].tag.velocity * tp.t_s - s.radars[0].position).norm();
+          e2 += (tp.range_m - rt) * (tp.range_m - rt);
+        }
+        tr.track_rms_error_m = std::sqrt(e2 / double(e0.track.size()));
+      }
       fftErr2[ti] += (e0.range_fft_m - truth0) * (e0.range_fft_m - truth0);
       if (!ok) continue;
       Eigen::VectorXd x;

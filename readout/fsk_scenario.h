@@ -57,12 +57,13 @@ struct FskTagResult {
   double fm_nominal_hz = 0.0, fm_hz = 0.0;
   bool detected = false;          // in every trial, by every radar needed
   Eigen::VectorXd estimate;       // range (1) or position (2/3), mean over trials
-  Eigen::VectorXd truth;
+  Eigen::VectorXd truth;          // a moving tag: at the middle of the interrogation
   double error_m = 0.0;           // RMS over trials of |estimate - truth|
   double crb_m = 0.0;             // range CRB (radar 0), for reference
   double range_fft_error_m = 0.0; // RMS error of the plain FMCW FFT peak (radar 0)
   bool mobile = false;
   std::vector<FskTrackPoint> track;  // radar 0, last trial
+  double track_rms_error_m = 0.0;     // of that track against the moving truth
   std::vector<double> errors;     // per trial
 };
 

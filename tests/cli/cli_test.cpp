@@ -469,3 +469,18 @@ TEST_F(Cli, ReadoutSlantBadInputExits2WithoutOutput) {
   EXPECT_NE(r.err.find("cr_array_tag"), std::string::npos) << r.err;
   EXPECT_EQ(run("readout slant --help").code, 0);
 }
+
+// ---- readout fsk
+TEST_F(Cli, ReadoutFskPrintsTheIssueKeys) {
+  const std::string sc = std::string(TAGFORGE_SOURCE_DIR) + "/examples/fsk_moving_tag.json";
+  const RunResult r = run("readout fsk " + sc + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  for (const char* key : {"tags", "detected", "total", "median_error_m", "p90_error_m", "seconds"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"id", "fm_hz", "estimate_m", "truth_m", "error_m"}) EXPECT_TRUE(j["tags"][0].contains(key)) << key;
+  EXPECT_EQ(j["detected"], 2);
+  const fs::path bad = write("bad.json", R"({"tags": [{"fm": "50 kHz", "position": [0, 0, 5], "rcs": "loud"}]})");
+  const RunResult b = run("readout fsk " + bad.string());
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.err.find("/tags/0/rcs"), std::string::npos) << b.err;
+}
