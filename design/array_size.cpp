@@ -119,25 +119,37 @@ ArraySizeResult chooseArraySize(const Requirements& req, double a1, double a2, d
     // Off phi = 0 the rows do not add in phase and the n_y^2 law is optimistic: grow n_y until the
     // SBR of the one-bit tag at the weakest look direction meets the threshold (or the footprint
     // stops it).
+    int bestN = lawN;
+    double bestSnr = -std::numeric_limits<double>::infinity(), bestSigma = 0.0;
     for (int n = lawN; n <= nCap; ++n) {
       p.n_y = n;
       const em::SbrSolver solver(geometry::makeCrArrayTag(p), opt.sbr);
       const auto amp = solver.solve({r.theta_worst, r.phi_worst}, std::nullopt, {radar.center_freq_hz});
-      r.n_y = n;
-      r.sigma_array_sbr_m2 = std::norm(amp[0][opt.pol]);
-      r.sbr_checked = true;
-      r.range_sbr_m = readout::maxRange(radar, r.sigma_array_sbr_m2, req.snr_threshold, r.gain, r.gain);
-      r.snr_sbr_db = readout::toDb(readout::snr(radar, r.sigma_array_sbr_m2, rmax, r.gain, r.gain));
-      if (r.snr_sbr_db >= readout::toDb(req.snr_threshold)) break;
+      const double sig = std::norm(amp[0][opt.pol]);
+      const double snrDb = readout::toDb(readout::snr(radar, sig, rmax, r.gain, r.gain));
+      if (snrDb > bestSnr + 1e-9) {
+        bestSnr = snrDb;
+        bestN = n;
+        bestSigma = sig;
+      }
+      if (snrDb >= readout::toDb(req.snr_threshold)) break;
     }
+    // Met: the first n_y that meets it. Not met: the n_y with the best SBR-checked SNR (off
+    // phi = 0 the rows' array factor has grating lobes and nulls, so more rows can be worse).
+    r.n_y = bestN;
+    r.sigma_array_sbr_m2 = bestSigma;
+    r.sbr_checked = true;
+    r.range_sbr_m = readout::maxRange(radar, r.sigma_array_sbr_m2, req.snr_threshold, r.gain, r.gain);
+    r.snr_sbr_db = bestSnr;
     r.sigma_array_law_m2 = double(r.n_y) * r.n_y * sigmaCr;
     r.range_law_m = readout::maxRange(radar, r.sigma_array_law_m2, req.snr_threshold, r.gain, r.gain);
     r.snr_law_db = readout::toDb(readout::snr(radar, r.sigma_array_law_m2, rmax, r.gain, r.gain));
     if (r.n_y != lawN)
       r.reason += "; the SBR check raised n_y from the law's " + std::to_string(lawN) + " to " + std::to_string(r.n_y);
     if (r.snr_sbr_db < readout::toDb(req.snr_threshold))
-      r.reason += "; NOT MET: even " + std::to_string(r.n_y) + " rows (the footprint's limit " + std::to_string(nFit) +
-                  ") give an SBR-checked SNR below the threshold at the weakest look direction";
+      r.reason += "; NOT MET: no n_y from " + std::to_string(lawN) + " to " + std::to_string(nCap) +
+                  " (the footprint allows " + std::to_string(nFit) + ") reaches the threshold in the SBR check at the weakest "
+                  "look direction; " + std::to_string(r.n_y) + " rows give the best SNR there";
     p.n_y = r.n_y;
     const em::SbrSolver solver(geometry::makeCrArrayTag(p), opt.sbr);
     const auto amp0 = solver.solve({r.theta_worst, 0.0}, std::nullopt, {radar.center_freq_hz});
