@@ -245,6 +245,9 @@ FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed) {
     const Eigen::Vector3d p = s.tags[ti].tag.position + s.tags[ti].tag.velocity * (0.5 * s.radars[0].interrogationS());
     if (dim == 1) {
       tr.truth = Eigen::VectorXd::Constant(1, (p - s.radars[0].position).norm());
+    } else if (s.mode == FskMode::RangeAngle) {
+      const Eigen::Vector3d d = p - s.radars[0].position;
+      tr.truth = Eigen::Vector2d(d.dot(s.radars[0].array_axis), d.dot(s.radars[0].boresight));
     } else {
       tr.truth = p.head(dim);
     }
@@ -287,12 +290,12 @@ FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed) {
       if (dim == 1) {
         x = Eigen::VectorXd::Constant(1, e0.range_m);
       } else if (s.mode == FskMode::RangeAngle) {
-        const double th = angleOfArrival(e0.rx_phasor);
+        // This engine's IF has positive frequency for positive range (e^{+j 2 pi f tau}), so a
+        // target toward +array_axis shows the phase step -pi sin(theta): the conjugate of
+        // angleOfArrival's convention.
+        const double th = -angleOfArrival(e0.rx_phasor);
         const LocalizeResult lr = rangeAngle2d(e0.range_m, th, std::max(e0.crb_range_m, 1e-3), 1e-2);
-        // From the radar's (array_axis, boresight) plane to the world's first two axes.
-        const Eigen::Vector3d w = s.radars[0].position + lr.position[0] * s.radars[0].array_axis +
-                                  lr.position[1] * s.radars[0].boresight;
-        x = w.head(2);
+        x = lr.position;  // in the radar's (array_axis, boresight) plane, from the radar
       } else {
         std::vector<Eigen::VectorXd> anchors;
         std::vector<double> ranges, sigmas;

@@ -56,7 +56,8 @@ struct FskTagResult {
   int id = 0;
   double fm_nominal_hz = 0.0, fm_hz = 0.0;
   bool detected = false;          // in every trial, by every radar needed
-  Eigen::VectorXd estimate;       // range (1) or position (2/3), mean over trials
+  Eigen::VectorXd estimate;       // range (1) or position (2/3), mean over trials; range_angle:
+                                  // (along array_axis, along boresight) from the radar
   Eigen::VectorXd truth;          // a moving tag: at the middle of the interrogation
   double error_m = 0.0;           // RMS over trials of |estimate - truth|
   double crb_m = 0.0;             // range CRB (radar 0), for reference

@@ -83,3 +83,19 @@ TEST(FskScenario, BadScenarioNamesThePointer) {
 
 }  // namespace
 }  // namespace tagforge::readout
+
+namespace tagforge::readout {
+namespace {
+
+TEST(FskScenario, SingleRadarRangeAndAngleOfArrival) {
+  const FskRunResult r = runFskScenario(loadFskScenario(example("fsk_range_angle.json")), 1, 6);
+  for (const auto& t : r.tags) {
+    std::printf("  tag %d: (%.4f, %.4f) m vs (%.1f, %.1f) m, error %.1f mm\n", t.id, t.estimate[0], t.estimate[1], t.truth[0],
+                t.truth[1], t.error_m * 1e3);
+    EXPECT_LT(t.error_m, 0.05) << "AoA from 4 RX at lambda/2: ~0.1 deg at this SNR";
+  }
+  EXPECT_EQ(r.detected, 2);
+}
+
+}  // namespace
+}  // namespace tagforge::readout
