@@ -8,5 +8,6 @@ add_executable(tagforge
   cmd_compare.cpp
   cmd_check.cpp
   cmd_readout.cpp
+  cmd_sar.cpp
   input.cpp)
 target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design tagforge::readout CLI11::CLI11 tagforge::warnings)

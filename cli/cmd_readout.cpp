@@ -118,7 +118,9 @@ Action registerReadout(CLI::App& app) {
   fsk->add_option("--estimator", fo->estimator, "paper (zero-pad 128 T, peak) or refined (default: Newton-refined DTFT peak)");
   fsk->add_flag("--no-fm-elimination", fo->noFmElimination, "Trust the nominal f_m instead of detecting it (Hawkeye Fig. 20's baseline)");
   fsk->add_flag("--json", fo->json, "Print the results as one JSON object on stdout");
-  return [o, slant, fsk, fo]() {
+  const SubAction sar = addSarSubcommand(cmd);
+  return [o, slant, fsk, fo, sar]() {
+    if (sar.app->parsed()) return sar.run();
     if (fsk->parsed()) {
       readout::FskScenario sc = readout::loadFskScenario(fo->scenario);
       if (!fo->estimator.empty()) {

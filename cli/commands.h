@@ -16,5 +16,11 @@ Action registerDesign(CLI::App& app);
 Action registerCompare(CLI::App& app);
 Action registerCheck(CLI::App& app);
 Action registerReadout(CLI::App& app);
+// A sub-subcommand of `readout` and its action (run when parsed).
+struct SubAction {
+  CLI::App* app = nullptr;
+  Action run;
+};
+SubAction addSarSubcommand(CLI::App* readout);
 
 }  // namespace tagforge::cli

@@ -16,7 +16,8 @@ add_library(tagforge_readout
   fsk_synth.cpp
   fsk_process.cpp
   localize.cpp
-  fsk_scenario.cpp)
+  fsk_scenario.cpp
+  sar.cpp)
 add_library(tagforge::readout ALIAS tagforge_readout)
 target_link_libraries(tagforge_readout PUBLIC tagforge::core tagforge::geometry tagforge::em Eigen3::Eigen
   PRIVATE tagforge::warnings PkgConfig::FFTW3 nanoflann::nanoflann OpenMP::OpenMP_CXX)

@@ -60,7 +60,8 @@ add_executable(tagforge_tests_readout
   readout/fsk_synth_test.cpp
   readout/fsk_process_test.cpp
   readout/localize_test.cpp
-  readout/fsk_scenario_test.cpp)
+  readout/fsk_scenario_test.cpp
+  readout/sar_test.cpp)
 target_link_libraries(tagforge_tests_readout PRIVATE tagforge::readout GTest::gtest_main tagforge::warnings)
 target_include_directories(tagforge_tests_readout PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(tagforge_tests_readout PRIVATE TAGFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,1 @@
+#include "readout/sar.h"
