@@ -484,3 +484,20 @@ TEST_F(Cli, ReadoutFskPrintsTheIssueKeys) {
   EXPECT_EQ(b.code, 2);
   EXPECT_NE(b.err.find("/tags/0/rcs"), std::string::npos) << b.err;
 }
+
+// ---- readout sar
+TEST_F(Cli, ReadoutSarPrintsTheIssueKeysAndWritesTheImage) {
+  const std::string sc = std::string(TAGFORGE_SOURCE_DIR) + "/examples/sar_fig2a.json";
+  const fs::path img = dir_ / "c.csv";
+  const RunResult r = run("readout sar " + sc + " --image " + img.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  for (const char* key : {"tags", "mean_error_m", "std_error_m", "max_error_m", "seconds"}) EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"estimate_m", "truth_m", "error_m", "peak", "w_maj_m", "w_min_m", "w_x_m", "w_y_m", "sidelobe", "pslr"})
+    EXPECT_TRUE(j["tags"][0].contains(key)) << key;
+  EXPECT_LT(j["tags"][0]["error_m"].get<double>(), 0.01);
+  EXPECT_EQ(slurp(img).substr(0, 11), "x_m,y_m,c\n-");
+  const RunResult b = run("readout sar " + sc + " --grid 1:0:0.1 --image " + (dir_ / "d.csv").string());
+  EXPECT_EQ(b.code, 2) << b.err;
+  EXPECT_FALSE(fs::exists(dir_ / "d.csv"));
+}
