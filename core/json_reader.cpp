@@ -218,4 +218,13 @@ std::array<double, 3> ObjectReader::triple(const std::string& key, Quantity q, b
   return v;
 }
 
+std::pair<double, double> ObjectReader::interval(const std::string& key, Quantity q) {
+  const Json& a = raw(key);
+  if (!a.is_array() || a.size() != 2) fail(key, "expected [lo, hi]");
+  const double lo = quantityValue(a[0], q, file_, jsonPointerChild(pointer(key), size_t{0}));
+  const double hi = quantityValue(a[1], q, file_, jsonPointerChild(pointer(key), size_t{1}));
+  if (hi < lo) fail(key, "hi must be >= lo");
+  return {lo, hi};
+}
+
 }  // namespace tagforge

@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -80,6 +81,8 @@ class ObjectReader {
                               const std::string& pointer, Bounds b = {});
   // An array of 3 quantities [x, y, z] (required key); with unit_vector, normalised (zero is an error).
   std::array<double, 3> triple(const std::string& key, Quantity q, bool unit_vector = false);
+  // An array of 2 quantities [lo, hi] with hi >= lo (required key).
+  std::pair<double, double> interval(const std::string& key, Quantity q);
 
  private:
   const Json& j_;

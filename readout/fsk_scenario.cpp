@@ -23,14 +23,6 @@ Eigen::Vector3d vec3(ObjectReader& r, const std::string& key, Quantity q) {
   return {t[0], t[1], t[2]};
 }
 
-std::pair<double, double> range2(ObjectReader& r, const std::string& key, Quantity q) {
-  const Json& a = r.raw(key);
-  if (!a.is_array() || a.size() != 2) r.fail(key, "expected [lo, hi]");
-  const double lo = ObjectReader::quantityValue(a[0], q, r.file(), jsonPointerChild(r.pointer(key), size_t{0}));
-  const double hi = ObjectReader::quantityValue(a[1], q, r.file(), jsonPointerChild(r.pointer(key), size_t{1}));
-  if (hi < lo) r.fail(key, "hi must be >= lo");
-  return {lo, hi};
-}
 
 std::string relativeTo(const std::string& file, const std::string& path) {
   const std::filesystem::path p(path);
@@ -125,10 +117,10 @@ FskScenario parseFskScenario(const Json& j, const std::string& file) {
   if (auto g = r.objectOptional("tag_grid")) {
     const int nx = static_cast<int>(g->integer("nx", Bounds::closed(1, 100)));
     const int ny = static_cast<int>(g->integer("ny", Bounds::closed(1, 100)));
-    const auto [x0, x1] = range2(*g, "x", Quantity::Length);
-    const auto [y0, y1] = range2(*g, "y", Quantity::Length);
+    const auto [x0, x1] = g->interval("x", Quantity::Length);
+    const auto [y0, y1] = g->interval("y", Quantity::Length);
     const double z = g->quantity("z", Quantity::Length, 0.0);
-    const auto [f0, f1] = range2(*g, "fm", Quantity::Frequency);
+    const auto [f0, f1] = g->interval("fm", Quantity::Frequency);
     if (!(f0 > 0.0) || f1 > fsHalf) g->fail("fm", "must lie in (0, f_s / 2]");
     const double sigma = g->quantity("rcs", Quantity::Rcs, fromDb(-10.0), Bounds::closed(1e-12, 1e4));
     std::vector<double> fms;

@@ -21,14 +21,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::pair<double, double> range2(ObjectReader& r, const std::string& key, Quantity q) {
-  const Json& a = r.raw(key);
-  if (!a.is_array() || a.size() != 2) r.fail(key, "expected [lo, hi]");
-  const double lo = ObjectReader::quantityValue(a[0], q, r.file(), jsonPointerChild(r.pointer(key), size_t{0}));
-  const double hi = ObjectReader::quantityValue(a[1], q, r.file(), jsonPointerChild(r.pointer(key), size_t{1}));
-  if (hi < lo) r.fail(key, "hi must be >= lo");
-  return {lo, hi};
-}
 
 Eigen::Vector3d vec3(ObjectReader& r, const std::string& key, Quantity q) {
   const auto t = r.triple(key, q);
@@ -205,8 +197,8 @@ SarScenario parseSarScenario(const Json& j, const std::string& file) {
       }
     } else {
       ObjectReader lm = t.object("lawnmower");
-      const auto [x0, x1] = range2(lm, "x", Quantity::Length);
-      const auto [y0, y1] = range2(lm, "y", Quantity::Length);
+      const auto [x0, x1] = lm.interval("x", Quantity::Length);
+      const auto [y0, y1] = lm.interval("y", Quantity::Length);
       const double z = lm.quantity("z", Quantity::Length);
       const int lanes = int(lm.integer("lanes", Bounds::closed(2, 10000)));
       lm.finish();
@@ -221,7 +213,7 @@ SarScenario parseSarScenario(const Json& j, const std::string& file) {
     if (const Json* st = t.rawOptional("steps")) {
       const Bounds sb{0.0, 10.0, true, false};
       if (st->is_array()) {
-        const auto [lo, hi] = range2(t, "steps", Quantity::Length);
+        const auto [lo, hi] = t.interval("steps", Quantity::Length);
         if (!sb.contains(lo) || !sb.contains(hi)) t.fail("steps", "steps must lie in (0, 10 m]");
         tr.step_lo = lo;
         tr.step_hi = hi;
@@ -247,7 +239,7 @@ SarScenario parseSarScenario(const Json& j, const std::string& file) {
       tr.fluctuation.dy = f->quantity("dy", Quantity::Length, 0.0, Bounds::closed(0, 5));
       tr.fluctuation.dz = f->quantity("dz", Quantity::Length, 0.0, Bounds::closed(0, 5));
       if (f->has("wavelength")) {
-        const auto [lo, hi] = range2(*f, "wavelength", Quantity::Length);
+        const auto [lo, hi] = f->interval("wavelength", Quantity::Length);
         if (!(lo > 0.0)) f->fail("wavelength", "must be > 0");
         tr.fluctuation.wavelength_lo = lo;
         tr.fluctuation.wavelength_hi = hi;
@@ -273,8 +265,8 @@ SarScenario parseSarScenario(const Json& j, const std::string& file) {
   if (auto g = r.objectOptional("tag_grid")) {
     const int nx = int(g->integer("nx", Bounds::closed(1, 100)));
     const int ny = int(g->integer("ny", Bounds::closed(1, 100)));
-    const auto [x0, x1] = range2(*g, "x", Quantity::Length);
-    const auto [y0, y1] = range2(*g, "y", Quantity::Length);
+    const auto [x0, x1] = g->interval("x", Quantity::Length);
+    const auto [y0, y1] = g->interval("y", Quantity::Length);
     const double z = g->quantity("z", Quantity::Length, 0.0);
     g->finish();
     for (int iy = 0; iy < ny; ++iy)
@@ -286,10 +278,10 @@ SarScenario parseSarScenario(const Json& j, const std::string& file) {
     SarGridSpec& gs = s.grid;
     gs.relative = g->boolean("relative", true);
     if (!gs.relative && !g->has("x")) g->fail("relative", "an absolute grid needs \"x\" and \"y\"");
-    if (g->has("x")) std::tie(gs.lo[0], gs.hi[0]) = range2(*g, "x", Quantity::Length);
-    if (g->has("y")) std::tie(gs.lo[1], gs.hi[1]) = range2(*g, "y", Quantity::Length);
+    if (g->has("x")) std::tie(gs.lo[0], gs.hi[0]) = g->interval("x", Quantity::Length);
+    if (g->has("y")) std::tie(gs.lo[1], gs.hi[1]) = g->interval("y", Quantity::Length);
     if (g->has("z")) {
-      std::tie(gs.lo[2], gs.hi[2]) = range2(*g, "z", Quantity::Length);
+      std::tie(gs.lo[2], gs.hi[2]) = g->interval("z", Quantity::Length);
       gs.dims = 3;
     }
     if (const Json* st = g->rawOptional("step")) {
