@@ -19,6 +19,7 @@
 #include <string>
 
 #include "readout/fsk.h"
+#include "readout/phasor.h"
 
 namespace tagforge::readout {
 
@@ -32,22 +33,12 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 double frac(double x) { return x - std::floor(x); }
 
 // Adds amp * e^{j 2 pi (c0 + c1 t' + c2 t'^2)} for t' = n / fs, n = 0..ns-1, to out[0..ns).
-void addQuadraticPhasor(cd* out, int ns, double fs, cd amp, double c0, double c1, double c2) {
+void addTone(cd* out, int ns, double fs, cd amp, double c0, double c1, double c2) {
   const double dt = 1.0 / fs;
   cd p = amp * std::polar(1.0, kTwoPi * frac(c0));
   cd d = std::polar(1.0, kTwoPi * frac(c1 * dt + c2 * dt * dt));
   const cd dd = std::polar(1.0, kTwoPi * frac(2.0 * c2 * dt * dt));
-  double pr = p.real(), pi = p.imag(), dr = d.real(), di = d.imag();
-  const double ddr = dd.real(), ddi = dd.imag();
-  for (int n = 0; n < ns; ++n) {
-    out[n] += cd(pr, pi);
-    const double npr = pr * dr - pi * di, npi = pr * di + pi * dr;
-    pr = npr;
-    pi = npi;
-    const double ndr = dr * ddr - di * ddi, ndi = dr * ddi + di * ddr;
-    dr = ndr;
-    di = ndi;
-  }
+  readout::addQuadraticPhasor(out, ns, p, d, dd);
 }
 
 // Dechirped phase coefficients (cycles) of a delay tau + taudot t'.
@@ -127,7 +118,7 @@ std::vector<std::vector<cd>> synthesizeInterrogation(const FskRadar& radar, cons
       for (const FskClutter& c : clutter) {
         const double rtx = (c.position - radar.position).norm(), rrx = (c.position - rxPos[size_t(q)]).norm();
         const PhaseCoeffs pc = phaseCoeffs(radar, (rtx + rrx) / kC, 0.0);
-        addQuadraticPhasor(chirp.data(), ns, fs, cd(K * std::sqrt(c.rcs_m2) / (rtx * rrx), 0.0), pc.c0, pc.c1, pc.c2);
+        addTone(chirp.data(), ns, fs, cd(K * std::sqrt(c.rcs_m2) / (rtx * rrx), 0.0), pc.c0, pc.c1, pc.c2);
       }
       for (int k = 0; k < N; ++k)
         for (int n = 0; n < ns; ++n) x[size_t(k) * size_t(ns) + size_t(n)] += chirp[size_t(n)];
@@ -143,7 +134,7 @@ std::vector<std::vector<cd>> synthesizeInterrogation(const FskRadar& radar, cons
         const double rtx = (tag.position - radar.position).norm(), rrx = (tag.position - rxPos[size_t(q)]).norm();
         const PhaseCoeffs pc = phaseCoeffs(radar, (rtx + rrx) / kC, 0.0);
         std::fill(chirp.begin(), chirp.end(), cd(0.0, 0.0));
-        addQuadraticPhasor(chirp.data(), ns, fs, cd(K / (rtx * rrx), 0.0), pc.c0, pc.c1, pc.c2);
+        addTone(chirp.data(), ns, fs, cd(K / (rtx * rrx), 0.0), pc.c0, pc.c1, pc.c2);
       }
       for (int k = 0; k < N; ++k) {
         const double tk = options.t0 + k * T;
@@ -154,7 +145,7 @@ std::vector<std::vector<cd>> synthesizeInterrogation(const FskRadar& radar, cons
           const double rdot = tag.velocity.dot(utx) / rtx + tag.velocity.dot(urx) / rrx;
           const PhaseCoeffs pc = phaseCoeffs(radar, (rtx + rrx) / kC, rdot / kC);
           std::fill(chirp.begin(), chirp.end(), cd(0.0, 0.0));
-          addQuadraticPhasor(chirp.data(), ns, fs, cd(K / (rtx * rrx), 0.0), pc.c0, pc.c1, pc.c2);
+          addTone(chirp.data(), ns, fs, cd(K / (rtx * rrx), 0.0), pc.c0, pc.c1, pc.c2);
         }
         // The modulation q(t) over this chirp.
         const double ph0 = frac(fm * tk);

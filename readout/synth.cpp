@@ -1,6 +1,8 @@
 // FMCW IF synthesis (formulas in synth.h).
 #include "readout/synth.h"
 
+#include "readout/phasor.h"
+
 #include <cmath>
 #include <random>
 
@@ -64,20 +66,7 @@ IfCube synthesize(const RadarParams& radar, const std::vector<Scatterer>& scatte
           cd ph = amp * std::polar(1.0, A0);
           cd step = std::polar(1.0, A1 + A2);
           const cd step2 = std::polar(1.0, 2 * A2);
-          // The recurrence in real arithmetic: the same products and sums as std::complex
-          // operator* (ac - bd, ad + bc) without the __muldc3 call GCC emits for it (no
-          // -ffast-math); the operands are finite, so the result is bit-identical.
-          double pr = ph.real(), pi = ph.imag(), sr = step.real(), si = step.imag();
-          const double s2r = step2.real(), s2i = step2.imag();
-          for (int n = 0; n < radar.samples; ++n) {
-            x[n] = cd(x[n].real() + pr, x[n].imag() + pi);
-            const double npr = pr * sr - pi * si, npi = pr * si + pi * sr;
-            pr = npr;
-            pi = npi;
-            const double nsr = sr * s2r - si * s2i, nsi = sr * s2i + si * s2r;
-            sr = nsr;
-            si = nsi;
-          }
+          addQuadraticPhasor(x, radar.samples, ph, step, step2);
         }
       }
     }
