@@ -13,6 +13,9 @@ endif()
 option(TAGFORGE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TAGFORGE_BUILD_BENCH "Build the Google Benchmark program" ON)
 option(TAGFORGE_WERROR "Treat warnings as errors" OFF)
+option(TAGFORGE_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+option(TAGFORGE_WITH_MPI "Split sweeps across MPI ranks when MPI is found" ON)
+option(TAGFORGE_BUILD_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -37,7 +40,18 @@ add_subdirectory(geometry)
 add_subdirectory(em)
 add_subdirectory(readout)
 add_subdirectory(design)
+add_subdirectory(report)
 add_subdirectory(cli)
+
+# [scale] Python module
+if(TAGFORGE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+# [hardening] fuzz targets
+if(TAGFORGE_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(TAGFORGE_BUILD_TESTS)
   enable_testing()

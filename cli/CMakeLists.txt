@@ -9,5 +9,7 @@ add_executable(tagforge
   cmd_check.cpp
   cmd_readout.cpp
   cmd_sar.cpp
+  cmd_report.cpp
+  cmd_simulate.cpp
   input.cpp)
-target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design tagforge::readout CLI11::CLI11 tagforge::warnings)
+target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design tagforge::readout tagforge::report CLI11::CLI11 tagforge::warnings)

@@ -16,6 +16,8 @@ Action registerDesign(CLI::App& app);
 Action registerCompare(CLI::App& app);
 Action registerCheck(CLI::App& app);
 Action registerReadout(CLI::App& app);
+Action registerReport(CLI::App& app);
+Action registerSimulate(CLI::App& app);
 // A sub-subcommand of `readout` and its action (run when parsed).
 struct SubAction {
   CLI::App* app = nullptr;

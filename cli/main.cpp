@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   actions["compare"] = cli::registerCompare(app);
   actions["check"] = cli::registerCheck(app);
   actions["readout"] = cli::registerReadout(app);
+  actions["report"] = cli::registerReport(app);
+  actions["simulate"] = cli::registerSimulate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,6 +16,11 @@ PACKAGES=(
   libfftw3-dev
   libnanoflann-dev
   libtbb-dev
+  libmatio-dev
+  pybind11-dev python3-dev python3-numpy
+  libopenmpi-dev openmpi-bin
+  clang libclang-rt-14-dev libomp-14-dev
+  chromium
 )
 
 missing=()

@@ -65,3 +65,21 @@ tagforge_add_tests(tagforge_tests_readout
     readout/localize_test.cpp
     readout/fsk_scenario_test.cpp
     readout/sar_test.cpp)
+
+# ---- [report] tests (report/) ----
+
+
+# ---- [data] capture tests ----
+
+
+# ---- [data] fabrication tests ----
+
+
+# ---- [scale] python and install tests ----
+
+
+# ---- [scale] MPI and resume tests ----
+
+
+# ---- [hardening] tests ----
+

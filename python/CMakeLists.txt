@@ -1,0 +1,1 @@
+# [scale] Python module (stub; see issue #11).

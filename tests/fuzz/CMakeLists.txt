@@ -1,0 +1,1 @@
+# [hardening] libFuzzer targets (stub; see issue #10).
