@@ -6,7 +6,10 @@
 //   tradeoff.json    the CR-size curve (MilliSign Fig. 5b) and the s1 trade-off (Fig. 5d)
 //   tag_rcs.csv/json RCS map of the whole tag over the required read region (SBR)
 //   cr_rcs.csv/json  RCS map of one mounted CR over the region (the n_y step's input)
+//   s1_sweep/        the side-ratio step's SBR maps per candidate (Fig. 5c/5d inputs):
+//                    s1_<s1>_tilt_<deg>_{theta,phi,region}.csv/json
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 
@@ -78,6 +81,23 @@ Action registerDesign(CLI::App& app) {
       cr.meta.input = o->requirements;
       cr.meta.input_sha256 = sha256FileHex(o->requirements);
       em::writeRcsMap(cr, (dir / "cr_rcs.csv").string());
+    }
+
+    // The side-ratio step's maps, one set per candidate, so the trade-off can be re-derived.
+    for (const auto& c : d.side_ratio.curve) {
+      char stem[64];
+      std::snprintf(stem, sizeof stem, "s1_%.2f_tilt_%.0f", c.s1, radToDeg(c.tilt));
+      const std::pair<const char*, const em::RcsMap*> maps[] = {
+          {"theta", &c.theta_map}, {"phi", &c.phi_map}, {"region", &c.region_map}};
+      for (const auto& [cut, m] : maps) {
+        if (m->s.empty()) continue;
+        em::RcsMap copy = *m;
+        copy.meta.tool_version = kVersion;
+        copy.meta.input = o->requirements;
+        copy.meta.input_sha256 = sha256FileHex(o->requirements);
+        fs::create_directories(dir / "s1_sweep");
+        em::writeRcsMap(copy, (dir / "s1_sweep" / (std::string(stem) + "_" + cut + ".csv")).string());
+      }
     }
 
     log::info("design: a1 = a2 = " + formatQuantity(d.a1, Quantity::Length) + ", a3 = " +

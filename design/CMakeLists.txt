@@ -2,6 +2,7 @@ add_library(tagforge_design
   requirements.cpp
   cr_size.cpp
   side_ratio.cpp
+  cr_edge.cpp
   pitch.cpp
   array_size.cpp
   framing.cpp

@@ -84,16 +84,17 @@ ArraySizeResult chooseArraySize(const Requirements& req, double a1, double a2, d
   const double sigmaCr =
       crWorstRcs(a1, a2, a3, tilt, radar.center_freq_hz, req.region, opt, &thetaWorst, &phiWorst, &regionMap);
   const double rmax = req.region.max_range;
-  ArraySizeResult r = arrayRowsFromLaw(radar, sigmaCr, rmax, req.snr_threshold, radar.antenna.peak_gain, opt.max_n_y);
+  ArraySizeResult r = arrayRowsFromLaw(radar, sigmaCr, rmax, req.designSnr(), radar.antenna.peak_gain, opt.max_n_y);
   r.theta_worst = thetaWorst;
   r.phi_worst = phiWorst;
+  r.range_law_m = readout::maxRange(radar, r.sigma_array_law_m2, req.snr_threshold, r.gain, r.gain);  // at the threshold
   r.cr_region_map = std::move(regionMap);
   char buf[700];
   std::snprintf(buf, sizeof buf,
                 "reach %.3g m at SNR %.1f dB: sigma_required %.2f dBsm; CR's weakest look direction in the region "
                 "theta %.1f deg, phi %.1f deg: sigma_cr %.2f dBsm (SBR); n_y = ceil(sqrt(%.4g / %.4g)) = "
                 "ceil(%.3f) = %d; n_y^2 law: %.2f dBsm, range %.2f m, SNR at %.3g m %.1f dB (MilliSign Eq. 12)",
-                rmax, readout::toDb(req.snr_threshold), readout::toDb(r.sigma_required_m2), radToDeg(r.theta_worst),
+                rmax, readout::toDb(req.designSnr()), readout::toDb(r.sigma_required_m2), radToDeg(r.theta_worst),
                 radToDeg(r.phi_worst), readout::toDb(r.sigma_cr_m2), r.sigma_required_m2, r.sigma_cr_m2, r.n_y_exact,
                 r.n_y, readout::toDb(r.sigma_array_law_m2), r.range_law_m, rmax, r.snr_law_db);
   r.reason = buf;
@@ -132,7 +133,7 @@ ArraySizeResult chooseArraySize(const Requirements& req, double a1, double a2, d
         bestN = n;
         bestSigma = sig;
       }
-      if (snrDb >= readout::toDb(req.snr_threshold)) break;
+      if (snrDb >= readout::toDb(req.designSnr())) break;
     }
     // Met: the first n_y that meets it. Not met: the n_y with the best SBR-checked SNR (off
     // phi = 0 the rows' array factor has grating lobes and nulls, so more rows can be worse).
@@ -146,7 +147,7 @@ ArraySizeResult chooseArraySize(const Requirements& req, double a1, double a2, d
     r.snr_law_db = readout::toDb(readout::snr(radar, r.sigma_array_law_m2, rmax, r.gain, r.gain));
     if (r.n_y != lawN)
       r.reason += "; the SBR check raised n_y from the law's " + std::to_string(lawN) + " to " + std::to_string(r.n_y);
-    if (r.snr_sbr_db < readout::toDb(req.snr_threshold))
+    if (r.snr_sbr_db < readout::toDb(req.designSnr()))
       r.reason += "; NOT MET: no n_y from " + std::to_string(lawN) + " to " + std::to_string(nCap) +
                   " (the footprint allows " + std::to_string(nFit) + ") reaches the threshold in the SBR check at the weakest "
                   "look direction; " + std::to_string(r.n_y) + " rows give the best SNR there";

@@ -43,6 +43,14 @@ Design designTag(const Requirements& req, const DesignOptions& optIn) {
   } catch (const InputError& e) {
     throw e.file().empty() ? e.withFile(req.file) : e;
   }
+  // 2b. A larger CR instead of rows when the rows cannot add in phase over the region.
+  d.cr_edge = growCrEdge(req, d.a1, d.side_ratio, static_cast<int>(req.payload.size()) + 2, opt.side_ratio, opt.cr_edge);
+  if (d.cr_edge.grown) {
+    d.a1 = d.a2 = d.cr_edge.a_m;
+    d.side_ratio = d.cr_edge.side_ratio;
+    d.reasons["a1_m"] = d.cr_size.reason + "; " + d.cr_edge.reason;
+    if (!d.cr_edge.met) d.warnings.push_back("the largest CR the fabrication limits allow misses the link budget: " + d.cr_edge.reason);
+  }
   d.s1 = d.side_ratio.s1;
   d.tilt = d.side_ratio.tilt;
   d.reasons["tilt_deg"] = req.tilt_free ? "searched with s1 (" + std::to_string(opt.tilt_values.size()) +
@@ -60,7 +68,7 @@ Design designTag(const Requirements& req, const DesignOptions& optIn) {
   const Eigen::AlignedBox3d box = mountedCrBox(d.a1, d.a2, d.a3, d.tilt);
   const double crLengthX = box.max().x() - box.min().x(), crWidthY = box.max().y() - box.min().y();
   d.pitch = choosePitch(req.radar.bandwidth_hz, req.region.theta_min, req.region.phiAbsMax(),
-                        req.fabrication.pitch_grid, crLengthX);
+                        req.fabrication.pitch_grid, crLengthX, req.resolution_margin);
   d.d_x = d.pitch.d_x_m;
   d.reasons["d_x_m"] = d.pitch.reason;
 
@@ -158,13 +166,18 @@ Json tradeoffJson(const Design& d) {
                   {"phi_width_deg", radToDeg(o.phi_width)},
                   {"tilt_deg", radToDeg(o.tilt)},
                   {"covers", o.covers},
+                  {"region_min_dbsm", o.region_min_dbsm},
+                  {"region_min_rel_db", o.region_min_rel_db},
+                  {"region_theta_worst_deg", radToDeg(o.region_theta_worst)},
+                  {"region_phi_worst_deg", radToDeg(o.region_phi_worst)},
                   {"theta_cut_dbsm", o.theta_cut_dbsm},
                   {"phi_cut_dbsm", o.phi_cut_dbsm}});
   Json tg = Json::array(), pg = Json::array();
   for (double t : d.side_ratio.theta_grid) tg.push_back(radToDeg(t));
   for (double p : d.side_ratio.phi_grid) pg.push_back(radToDeg(p));
   return {{"cr_size", {{"freq_hz", d.cr_size.freq_hz}, {"lambda_m", d.cr_size.lambda_m}, {"curve", cr}}},
-          {"side_ratio", {{"theta_grid_deg", tg}, {"phi_grid_deg", pg}, {"chosen", d.side_ratio.chosen}, {"curve", s1}}}};
+          // The s1 sweep at the final edge a1 (after step 2b).
+          {"side_ratio", {{"a_m", d.a1}, {"theta_grid_deg", tg}, {"phi_grid_deg", pg}, {"chosen", d.side_ratio.chosen}, {"curve", s1}}}};
 }
 
 Json designJson(const Design& d) {
@@ -172,6 +185,17 @@ Json designJson(const Design& d) {
   Json evidence = {
       {"lambda_m", d.lambda_m},
       {"cr_size", {{"a_min_m", d.cr_size.a_min_m}, {"min_edge_lambdas", d.cr_size.a_min_m / d.lambda_m}}},
+      {"cr_edge",
+       {{"rows_coherent", d.cr_edge.rows_coherent},
+        {"phi_coherent_max_deg", radToDeg(d.cr_edge.phi_coherent_max)},
+        {"grown", d.cr_edge.grown},
+        {"a_start_m", d.cr_edge.a_start_m},
+        {"a_m", d.cr_edge.a_m},
+        {"a_cap_m", d.cr_edge.a_cap_m},
+        {"cap_by", d.cr_edge.cap_by},
+        {"sigma_required_one_cr_dbsm", 10 * std::log10(d.cr_edge.sigma_required_m2)},
+        {"sigma_worst_dbsm", 10 * std::log10(std::max(d.cr_edge.sigma_worst_m2, 1e-30))},
+        {"met", d.cr_edge.met}}},
       {"pitch", {{"r_res_m", d.pitch.r_res_m}, {"d_min_m", d.pitch.d_min_m}, {"cr_length_x_m", d.pitch.cr_length_x}}},
       {"array_size",
        {{"theta_worst_deg", radToDeg(a.theta_worst)},

@@ -29,6 +29,7 @@ struct DesignOptions {
   CrSizeOptions cr_size;
   SideRatioOptions side_ratio = finerSideRatio();
   ArraySizeOptions array_size = finerArraySize();
+  CrEdgeOptions cr_edge;
   em::SbrOptions sbr{10.0, 10, 0};
   // Tilts searched when the requirements leave the tilt free (rad): 0, 10, 20 deg.
   std::vector<double> tilt_values = {0.0, 10.0 * 3.14159265358979323846 / 180.0, 20.0 * 3.14159265358979323846 / 180.0};
@@ -39,6 +40,7 @@ struct DesignOptions {
     o.s1_values.clear();
     for (int i = 0; i <= 12; ++i) o.s1_values.push_back(1.0 + 0.25 * i);
     o.theta_step = o.phi_step = 3.14159265358979323846 / 180.0;
+    o.region_step = 5.0 * 3.14159265358979323846 / 180.0;  // the corners decide; the n_y step re-checks at 2.5 deg
     return o;
   }
   static ArraySizeOptions finerArraySize() {
@@ -61,6 +63,7 @@ struct Design {
   std::vector<std::string> warnings;           // limits not met
   CrSizeResult cr_size;
   SideRatioResult side_ratio;
+  CrEdgeResult cr_edge;
   PitchResult pitch;
   ArraySizeResult array_size;
   FramingResult framing;

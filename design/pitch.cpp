@@ -12,6 +12,7 @@
 // | phi_abs_max  | rad  | -       | [0, 90 deg)    |
 // | grid         | m    | 1 mm    | > 0            |
 // | cr_length_x  | m    | -       | >= 0           |
+// | resolution_margin | - | 1      | [1, 2]         | requirements detection.resolution_margin: d_x >= margin x the above
 #include <cmath>
 #include <cstdio>
 
@@ -19,13 +20,15 @@
 
 namespace tagforge::design {
 
-PitchResult choosePitch(double bandwidth_hz, double theta_min, double phi_abs_max, double grid, double cr_length_x) {
+PitchResult choosePitch(double bandwidth_hz, double theta_min, double phi_abs_max, double grid, double cr_length_x,
+                        double resolution_margin) {
+  TF_CHECK_GE(resolution_margin, 1.0);
   TF_CHECK_GT(bandwidth_hz, 0.0);
   TF_CHECK_GT(theta_min, 0.0);
   TF_CHECK_LT(phi_abs_max, kPi / 2);
   PitchResult r;
   r.r_res_m = kSpeedOfLight / (2.0 * bandwidth_hz);
-  r.d_min_m = r.r_res_m / (std::sin(theta_min) * std::cos(phi_abs_max));
+  r.d_min_m = resolution_margin * r.r_res_m / (std::sin(theta_min) * std::cos(phi_abs_max));
   r.cr_length_x = cr_length_x;
   const double slant = roundUpToGrid(r.d_min_m, grid);
   const double cr = roundUpToGrid(cr_length_x, grid);
@@ -33,11 +36,11 @@ PitchResult choosePitch(double bandwidth_hz, double theta_min, double phi_abs_ma
   char buf[400];
   if (slant >= cr)
     std::snprintf(buf, sizeof buf,
-                  "one range bin between bits at the hardest look angle: R_res / (sin(theta_min) cos(phi_max)) = "
-                  "%.2f mm / (sin %.1f deg * cos %.1f deg) = %.3f mm, rounded up to the %.3g mm grid: %.0f mm "
-                  "(MilliSign Eq. 4, 11)",
-                  r.r_res_m * 1e3, radToDeg(theta_min), radToDeg(phi_abs_max), r.d_min_m * 1e3, grid * 1e3,
-                  r.d_x_m * 1e3);
+                  "one range bin between bits at the hardest look angle: %.3g x R_res / (sin(theta_min) cos(phi_max)) = "
+                  "%.3g x %.2f mm / (sin %.1f deg * cos %.1f deg) = %.3f mm, rounded up to the %.3g mm grid: %.0f mm "
+                  "(MilliSign Eq. 4, 11; the factor is the requirements' resolution_margin)",
+                  resolution_margin, resolution_margin, r.r_res_m * 1e3, radToDeg(theta_min), radToDeg(phi_abs_max),
+                  r.d_min_m * 1e3, grid * 1e3, r.d_x_m * 1e3);
   else
     std::snprintf(buf, sizeof buf,
                   "the CR footprint along x (%.3f mm) exceeds R_res / (sin(theta_min) cos(phi_max)) = %.3f mm: "

@@ -45,6 +45,8 @@ Requirements parseRequirements(const Json& j, const std::string& file) {
   q.snr_threshold = readout::fromDb(17.5);
   if (auto d = r.objectOptional("detection")) {
     q.snr_threshold = d->quantity("snr_threshold", Quantity::Gain, q.snr_threshold, Bounds::closed(1.0, 1e6));
+    q.link_margin = d->quantity("link_margin", Quantity::Gain, q.link_margin, Bounds::closed(1.0, 100.0));
+    q.resolution_margin = d->quantity("resolution_margin", Quantity::Dimensionless, q.resolution_margin, Bounds::closed(1.0, 2.0));
     d->finish();
   }
   q.payload = r.string("payload");
@@ -98,6 +100,8 @@ Json requirementsJson(const Requirements& r) {
             {"phi_deg", {radToDeg(r.region.phi_min), radToDeg(r.region.phi_max)}},
             {"max_range_m", r.region.max_range}}},
           {"snr_threshold_db", readout::toDb(r.snr_threshold)},
+          {"link_margin_db", readout::toDb(r.link_margin)},
+          {"resolution_margin", r.resolution_margin},
           {"payload", r.payload},
           {"fabrication",
            {{"max_footprint_m", {L.max_footprint_x, L.max_footprint_y}},

@@ -9,6 +9,8 @@
 // | read_region.phi              | rad  | [0, 0]             | [min, max], -89 deg <= min <= max <= 89 deg |
 // | read_region.max_range        | m    | required           | (0, 1000 m]                     | maximum slant range
 // | detection.snr_threshold      | -    | 17.5 dB            | [0 dB, 60 dB]                   | MilliSign Sec. 7.3
+// | detection.link_margin        | -    | 0 dB               | [0 dB, 20 dB]                   | the design sizes for threshold + margin; the rules check the threshold
+// | detection.resolution_margin  | -    | 1                  | [1, 2]                          | d_x >= margin R_res / (sin theta_min cos phi_max)
 // | payload                      | -    | required           | 0..1022 bits of '0'/'1'         | bits between the framing '1's
 // | fabrication.max_footprint    | m    | [1 m, 1 m]         | [x, y], each (0, 10 m]          | base plate extent along x, y
 // | fabrication.max_height       | m    | 0.2 m              | (0, 1 m]                        | above the base bottom
@@ -54,6 +56,9 @@ struct Requirements {
   readout::RadarParams radar;
   ReadRegion region;
   double snr_threshold = 0.0;  // linear (17.5 dB = 56.2)
+  double link_margin = 1.0;    // linear; the design sizes the tag for snr_threshold * link_margin
+  double resolution_margin = 1.0;  // d_x >= resolution_margin * R_res / (sin theta_min cos phi_max)
+  double designSnr() const { return snr_threshold * link_margin; }
   std::string payload;         // '0'/'1'
   FabricationLimits fabrication;
   double tilt = 0.0;           // rad, when !tilt_free

@@ -52,7 +52,7 @@ struct CheckOptions {
   double rays_per_lambda = 10.0;
   int max_bounces = 10;
   bool run_readout = true;        // the readout rule simulates the slant-range readout
-  int readout_frames = 8;
+  int readout_frames = 16;  // 0.9 needs >= 10 frames to be resolvable (15 of 16 pass, 14 of 16 fail)
   double readout_min_rate = 0.9;  // MilliSign Fig. 11d's boundary
   double readout_step = 5.0 * 3.14159265358979323846 / 180.0;  // rad, readout rule grid
 };

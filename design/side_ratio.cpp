@@ -9,9 +9,13 @@
 // With tilt_values the search runs over s1 x tilt (the tilt rotates the CR about the tag's y
 // axis, raising a3); candidates taller than max_cr_height are skipped. Ties in phi_width go to
 // the smaller tilt, then the smaller s1.
-// The chosen s1 covers the required theta range (theta_min <= required min, theta_max >=
-// required max) and has the widest phi_width (MilliSign Fig. 5d: theta_max and phi_width trade
-// off). If none covers, the one with the largest theta overlap is chosen and the reason says so.
+// A candidate covers the region when its theta cut covers the required theta range (theta_min <=
+// required min, theta_max >= required max) AND every point of the region grid (theta x phi,
+// region_step, ends included) lies within window_db of the maximum: the phi = 0 cut alone misses
+// the region's corners (high theta, large |phi|), where the CR is weakest. Among the covering
+// candidates the widest phi_width wins (MilliSign Fig. 5d: theta_max and phi_width trade off). If
+// none covers, the one whose weakest region point is closest to the maximum is chosen and the
+// reason says so.
 //
 // | option        | unit | default                     | valid range |
 // |---------------|------|-----------------------------|-------------|
@@ -25,6 +29,7 @@
 // | sbr           | -    | SbrOptions defaults         | em/sbr.h    |
 // | tilt_values   | rad  | empty (the given tilt only) | [0, 45 deg] |
 // | max_cr_height | m    | infinite                    | > 0         |
+// | region_step   | rad  | 5 deg                       | (0, 10 deg] |
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -113,7 +118,16 @@ SideRatioResult chooseSideRatio(double a, double freq_hz, const ReadRegion& regi
         continue;
       }
       OperatingRange o = operatingRange(a, s1, t, freq_hz, opt, &r.theta_grid, &r.phi_grid);
-      o.covers = o.theta_min <= region.theta_min + tol && o.theta_max >= region.theta_max - tol;
+      ArraySizeOptions ro;
+      ro.theta_step = ro.phi_step = opt.region_step;
+      ro.pol = opt.pol;
+      ro.sbr = opt.sbr;
+      const double worst = crWorstRcs(a, a, s1 * a, t, freq_hz, region, ro, &o.region_theta_worst,
+                                      &o.region_phi_worst, &o.region_map);
+      o.region_min_dbsm = 10.0 * std::log10(std::max(worst, 1e-30));
+      o.region_min_rel_db = o.region_min_dbsm - o.peak_dbsm;
+      o.covers = o.theta_min <= region.theta_min + tol && o.theta_max >= region.theta_max - tol &&
+                 o.region_min_rel_db >= -opt.window_db - tol;
       r.curve.push_back(std::move(o));
     }
   if (r.curve.empty())
@@ -129,28 +143,29 @@ SideRatioResult chooseSideRatio(double a, double freq_hz, const ReadRegion& regi
   }
   if (!anyCovers) {
     double best = -1e9;
-    for (size_t i = 0; i < r.curve.size(); ++i) {
-      const auto& c = r.curve[i];
-      const double overlap = std::min(c.theta_max, region.theta_max) - std::max(c.theta_min, region.theta_min);
-      if (overlap > best + tol) {
-        best = overlap;
+    for (size_t i = 0; i < r.curve.size(); ++i)
+      if (r.curve[i].region_min_rel_db > best + tol) {
+        best = r.curve[i].region_min_rel_db;
         r.chosen = i;
       }
-    }
   }
   const OperatingRange& c = r.curve[r.chosen];
   r.s1 = c.s1;
   r.tilt = c.tilt;
-  char buf[600];
+  char buf[900];
   std::snprintf(buf, sizeof buf,
                 "%s: s1 = %.3g, tilt %.0f deg gives theta %.0f..%.0f deg (peak %.1f dBsm at %.0f deg) and phi_width %.0f deg "
-                "(phi %.0f..%.0f deg) within %.3g dB of the triple-bounce maximum; required theta %.0f..%.0f deg; "
-                "%zu candidates swept (MilliSign Sec. 5.2, Fig. 5d)",
-                anyCovers ? "widest phi_width among the s1 covering the required theta range"
-                          : "NO candidate covers the required theta range; largest overlap",
+                "(phi %.0f..%.0f deg) within %.3g dB of the triple-bounce maximum; over the required region (theta "
+                "%.0f..%.0f deg, phi %.0f..%.0f deg, %.3g-deg grid) its weakest point is %.1f dBsm (%+.2f dB) at theta "
+                "%.1f, phi %.1f deg; %zu candidates swept (MilliSign Sec. 5.2, Fig. 5d)",
+                anyCovers ? "widest phi_width among the s1 whose operating range holds the required region"
+                          : "NO candidate's operating range holds the whole required region; the one whose weakest "
+                            "region point is closest to the maximum",
                 c.s1, radToDeg(c.tilt), radToDeg(c.theta_min), radToDeg(c.theta_max), c.peak_dbsm, radToDeg(c.theta_peak),
                 radToDeg(c.phi_width), radToDeg(c.phi_min), radToDeg(c.phi_max), opt.window_db,
-                radToDeg(region.theta_min), radToDeg(region.theta_max), r.curve.size());
+                radToDeg(region.theta_min), radToDeg(region.theta_max), radToDeg(region.phi_min), radToDeg(region.phi_max),
+                radToDeg(opt.region_step), c.region_min_dbsm, c.region_min_rel_db, radToDeg(c.region_theta_worst),
+                radToDeg(c.region_phi_worst), r.curve.size());
   r.reason = buf;
   if (r.skipped_height) r.reason += "; " + std::to_string(r.skipped_height) + " candidates skipped (taller than the height limit)";
   return r;

@@ -56,6 +56,9 @@ struct SideRatioOptions {
   em::SbrOptions sbr;
   std::vector<double> tilt_values;  // rad; empty: only the tilt passed to chooseSideRatio
   double max_cr_height = std::numeric_limits<double>::infinity();  // m, candidates above are skipped
+  // The whole required region (not only the cuts) must lie within window_db of the maximum:
+  // each candidate is also swept over the region grid (both ends included) at this step.
+  double region_step = 5.0 * 3.14159265358979323846 / 180.0;  // rad
 };
 struct OperatingRange {
   double s1 = 0, tilt = 0;
@@ -63,7 +66,12 @@ struct OperatingRange {
   double theta_min = 0, theta_max = 0;   // contiguous within window_db, theta >= theta_exclude
   double phi_min = 0, phi_max = 0;       // at theta_peak, contiguous around phi = 0
   double phi_width = 0;                  // phi_max - phi_min
-  bool covers = false;                   // covers the required theta range (and phi range)
+  // Over the required region's grid: the weakest RCS, where it is, and its level relative to
+  // peak_dbsm (the operating range must hold the whole region, not only the phi = 0 cut).
+  double region_min_dbsm = 0, region_min_rel_db = 0;
+  double region_theta_worst = 0, region_phi_worst = 0;
+  em::RcsMap region_map;
+  bool covers = false;  // theta cut covers the required theta range AND region_min_rel_db >= -window_db
   std::vector<double> theta_cut_dbsm;    // on the theta grid
   std::vector<double> phi_cut_dbsm;      // on the phi grid
   em::RcsMap theta_map, phi_map;         // the two SBR cuts (meta.input etc. left to the caller)
@@ -82,6 +90,32 @@ OperatingRange operatingRange(double a, double s1, double tilt, double freq_hz, 
 SideRatioResult chooseSideRatio(double a, double freq_hz, const ReadRegion& region, double tilt,
                                 const SideRatioOptions& opt = {});
 
+// ---- cr_edge.cpp: a larger CR instead of rows when the rows cannot add in phase over the region
+struct CrEdgeOptions {
+  int max_iterations = 6;          // size -> shape -> size refinements
+  double max_edge_lambdas = 40.0;  // search ceiling for a (besides the fabrication limits)
+};
+struct CrEdgeResult {
+  bool rows_coherent = false;    // the required |phi| stays inside two rows' 3-dB main lobe
+  double phi_coherent_max = 0;   // rad, that half width at theta_max with the smallest row pitch
+  bool grown = false;            // the edge was grown (rows incoherent and a_start too weak)
+  double a_start_m = 0, a_m = 0, a_cap_m = 0;
+  std::string cap_by;            // which limit sets a_cap (height, footprint x, footprint y, ceiling)
+  double sigma_required_m2 = 0;  // for the SNR threshold at max_range (one CR per bit)
+  double sigma_worst_m2 = 0;     // the final CR's weakest RCS over the region grid
+  double theta_worst = 0, phi_worst = 0;
+  bool met = false;              // sigma_worst >= sigma_required
+  int iterations = 0;
+  SideRatioResult side_ratio;    // re-chosen at the final edge
+  std::string reason;
+};
+// Fabrication cap of the edge a (a1 = a2 = a, a3 = s1 a) on `grid`: height, footprint along y
+// (one row) and along x (bits CRs at the pitch the CR length forces); writes which limit binds.
+double crEdgeCap(const Requirements& req, double s1, double tilt, int bits, double a_start, double ceiling,
+                 std::string* cap_by);
+CrEdgeResult growCrEdge(const Requirements& req, double a_start, const SideRatioResult& side_ratio, int bits,
+                        const SideRatioOptions& so, const CrEdgeOptions& opt = {});
+
 // ---- pitch.cpp: d_x = R_res / (sin(theta_min) cos(phi_max)) (MilliSign Eq. 4, 11)
 struct PitchResult {
   double r_res_m = 0;      // c / (2 B)
@@ -90,7 +124,8 @@ struct PitchResult {
   double d_x_m = 0;        // chosen, on the grid
   std::string reason;
 };
-PitchResult choosePitch(double bandwidth_hz, double theta_min, double phi_abs_max, double grid, double cr_length_x);
+PitchResult choosePitch(double bandwidth_hz, double theta_min, double phi_abs_max, double grid, double cr_length_x,
+                        double resolution_margin = 1.0);
 
 // ---- array_size.cpp: n_y from sigma_array = n_y^2 sigma_cr (MilliSign Eq. 12) + SBR check
 struct ArraySizeOptions {

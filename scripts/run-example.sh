@@ -19,13 +19,10 @@ $tf rcs examples/millisign_8bit.json --freq 79GHz --theta 0:90:1 --phi 0 --pol V
 # Slant-range readout (MilliSign Sec. 7.2.1): the 8-bit tag from (12.6 m, 45 deg, 0 deg), 32 frames,
 # Root-MUSIC + DBSCAN; then the designed tag's readability map over part of the read region.
 $tf readout slant examples/millisign_8bit.json --at 12.6,45,0 --frames 32 --json > out/readout_12p6m.json
-$tf readout slant out/design/design.json --range 10 --theta 30:60:10 --phi -10:10:10 --frames 8 -o out/design/readability.csv
-# Design-rule check of the designed tag, the readout rule included (docs/design.md): exit 1 means a
-# rule fails, which the bundled 10 m / phi +-15 deg requirements do (the report says why).
-rc=0
-$tf check out/design/design.json --junit out/design/rules.xml || rc=$?
-if [ "$rc" -gt 1 ]; then exit "$rc"; fi
-if [ "$rc" -eq 1 ]; then echo "check: some design rules fail (see above; out/design/rules.xml)" >&2; fi
+$tf readout slant out/design/design.json --range 10 --theta 30:60:5 --phi -10:10:5 --frames 16 -o out/design/readability.csv
+# Design-rule check of the designed tag, the readout rule included (docs/design.md): every rule
+# must pass for the bundled requirements (exit 1 would stop the job here).
+$tf check out/design/design.json --junit out/design/rules.xml
 # Hawkeye HD-FMCW: 100 FSK tags localized in 3-D by three radars in one interrogation.
 $tf readout fsk examples/fsk_3d_100_tags.json --json > out/fsk_3d_100_tags.json
 echo "outputs in out/: EM surface (metres) millisign_8bit.stl/.glb, fabrication solid (mm) millisign_8bit_solid_mm.stl," \

@@ -95,6 +95,8 @@ Requirements parseRequirementsJson(ObjectReader& r) {
     q.region.max_range = number(g, "max_range_m", Bounds{0.0, 1000.0, true, false});
   }
   q.snr_threshold = readout::fromDb(number(r, "snr_threshold_db", Bounds::closed(0.0, 60.0)));
+  q.link_margin = readout::fromDb(numberOr(r, "link_margin_db", 0.0, Bounds::closed(0.0, 20.0)));
+  q.resolution_margin = numberOr(r, "resolution_margin", 1.0, Bounds::closed(1.0, 2.0));
   q.payload = r.string("payload");
   {
     ObjectReader f = r.object("fabrication");

@@ -311,7 +311,9 @@ TEST_F(Cli, RcsOnVaaTagUsesTheVanAttaModelAndModulatorFlipsIt) {
 // ---- design
 
 TEST_F(Cli, DesignWritesTheFolderAndPrintsTheChosenParameters) {
-  const std::string req = std::string(TAGFORGE_SOURCE_DIR) + "/examples/requirements_millisign.json";
+  // The bundled MilliSign requirements are designed in tests/design (Design.MilliSignExample);
+  // here the faster phi = 0 variant exercises the command and its files.
+  const std::string req = std::string(TAGFORGE_SOURCE_DIR) + "/examples/requirements_pass.json";
   const fs::path out = dir_ / "design";
   const RunResult r = run("design " + req + " -o " + out.string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -328,6 +330,11 @@ TEST_F(Cli, DesignWritesTheFolderAndPrintsTheChosenParameters) {
   for (const char* f : {"design.json", "tag.json", "tradeoff.json", "tag_surface.stl", "tag_solid_mm.stl", "tag_rcs.csv",
                         "tag_rcs.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
+  // The side-ratio step's maps, three per candidate, each readable as an RCS map.
+  size_t maps = 0;
+  for (const auto& e : fs::directory_iterator(out / "s1_sweep")) maps += e.path().extension() == ".csv";
+  EXPECT_EQ(maps, 3u * Json::parse(std::ifstream(out / "tradeoff.json"))["side_ratio"]["curve"].size());
+  EXPECT_TRUE(fs::exists(out / "s1_sweep" / "s1_1.00_tilt_0_theta.json"));
   // The written spec builds the same tag with the mesh command.
   const RunResult m = run("info " + (out / "tag.json").string() + " --json");
   ASSERT_EQ(m.code, 0) << m.err;

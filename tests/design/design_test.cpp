@@ -38,13 +38,26 @@ TEST(Design, MilliSignExample) {
   EXPECT_EQ(t["side_ratio"]["curve"].size(), 13u);  // tilt fixed at 0 (the requirements' default)
   EXPECT_EQ(d.tilt, 0.0);
   EXPECT_EQ(t["cr_size"]["curve"].size(), 37u);
-  EXPECT_NEAR_REL(d.a1, 0.0152, 1e-9);
+  // Read region theta 30..60, phi +-10 deg (MilliSign's design goal, Sec. 5.2, and its measured
+  // 0.9 region at 10 m, Sec. 7.3.2): rows would not add in phase over +-10 deg, so the CR grows
+  // from 4 lambda = 15.2 mm until one CR per bit reaches 10 m with the 2 dB link margin
+  // (MilliSign's own CR: 23 mm).
+  EXPECT_TRUE(d.cr_edge.grown) << d.cr_edge.reason;
+  EXPECT_FALSE(d.cr_edge.rows_coherent);
+  EXPECT_TRUE(d.cr_edge.met) << d.cr_edge.reason;
+  EXPECT_GT(d.a1, 0.0152);
+  EXPECT_LE(d.a1, 0.0282 + 1e-12);  // the height cap (25 mm - base 3 - wall 2)
+  EXPECT_GE(d.cr_edge.sigma_worst_m2, d.cr_edge.sigma_required_m2);
   EXPECT_NEAR_REL(d.a2, d.a1, 1e-12);
-  EXPECT_GE(d.s1, 1.5);  // SBR at a = 15.2 mm: s1 = 1.75 reaches 65 deg (MilliSign: 3 at a = 23 mm)
+  EXPECT_GE(d.s1, 1.0);
   EXPECT_LE(d.s1, 3.5);
-  EXPECT_NEAR_REL(d.d_x, 0.078, 1e-9);  // 37.47 mm / (sin 30 deg cos 15 deg) = 77.6 mm
+  EXPECT_TRUE(d.side_ratio.curve[d.side_ratio.chosen].covers) << d.reasons.at("s1");
+  // 1.05 x 37.47 mm / (sin 30 deg cos 10 deg) = 79.91 mm -> 80 mm.
+  EXPECT_NEAR_REL(d.d_x, 0.080, 1e-9);
   EXPECT_EQ(d.bits, "11000101");
-  EXPECT_GE(d.n_y, 1);
+  EXPECT_EQ(d.n_y, 1);
+  EXPECT_GE(d.predicted_range_m, 10.0);
+  EXPECT_TRUE(d.warnings.empty()) << d.warnings.front();
   EXPECT_LT(d.seconds, 60.0);
   // The spec parses and builds.
   const geometry::Spec s = geometry::parseSpec(designSpecJson(d), "design.json");

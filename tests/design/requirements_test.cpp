@@ -30,14 +30,34 @@ TEST(Requirements, MilliSignExample) {
   const Requirements r = loadRequirements(kExample);
   EXPECT_EQ(r.radar.name, "ti-iwr1443");
   EXPECT_NEAR_REL(r.region.theta_min, degToRad(30), 1e-12);
-  EXPECT_NEAR_REL(r.region.theta_max, degToRad(65), 1e-12);
-  EXPECT_NEAR_REL(r.region.phi_min, degToRad(-15), 1e-12);
-  EXPECT_NEAR_REL(r.region.phiAbsMax(), degToRad(15), 1e-12);
+  EXPECT_NEAR_REL(r.region.theta_max, degToRad(60), 1e-12);
+  EXPECT_NEAR_REL(r.region.phi_min, degToRad(-10), 1e-12);
+  EXPECT_NEAR_REL(r.region.phiAbsMax(), degToRad(10), 1e-12);
+  EXPECT_NEAR_DB(r.link_margin, readout::fromDb(2.0), 1e-9);
+  EXPECT_NEAR_REL(r.resolution_margin, 1.05, 1e-12);
+  EXPECT_NEAR_DB(r.designSnr(), readout::fromDb(19.5), 1e-9);
   EXPECT_NEAR_REL(r.region.max_range, 10.0, 1e-12);
   EXPECT_NEAR_DB(r.snr_threshold, readout::fromDb(17.5), 1e-9);
   EXPECT_EQ(r.payload, "100010");
   EXPECT_NEAR_REL(r.fabrication.max_footprint_y, 0.3, 1e-12);
   EXPECT_NEAR_REL(r.fabrication.grid, 1e-4, 1e-12);
+}
+
+TEST(Requirements, MarginsDefaultToNoneAndAreBounded) {
+  const Requirements r = parseRequirements(minimal(), "req.json");
+  EXPECT_EQ(r.link_margin, 1.0);
+  EXPECT_EQ(r.resolution_margin, 1.0);
+  Json j = minimal();
+  j["detection"] = {{"link_margin", "30 dB"}};
+  EXPECT_EQ(pointerOf(j), "/detection/link_margin");
+  j["detection"] = {{"resolution_margin", 0.9}};
+  EXPECT_EQ(pointerOf(j), "/detection/resolution_margin");
+  // The stored form round-trips through the design rules' reader (tested in rules_test).
+  const Json back = requirementsJson(parseRequirements(Json::parse(R"({"radar": {"preset": "ti-iwr1443"},
+    "read_region": {"theta": [30, 65], "max_range": "10 m"}, "payload": "1010",
+    "detection": {"link_margin": "3 dB", "resolution_margin": 1.2}})"), "req.json"));
+  EXPECT_NEAR(back["link_margin_db"].get<double>(), 3.0, 1e-9);
+  EXPECT_NEAR(back["resolution_margin"].get<double>(), 1.2, 1e-12);
 }
 
 TEST(Requirements, DefaultsAndBareAngles) {

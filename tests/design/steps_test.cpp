@@ -75,6 +75,111 @@ TEST(Pitch, MilliSign75mm) {
   EXPECT_NEAR_REL(choosePitch(kSpeedOfLight / 0.075, degToRad(30), 0.0, 1e-3, 0.0).d_x_m, 0.075, 1e-12);
 }
 
+TEST(Pitch, ResolutionMarginScalesTheFloor) {
+  // 1.05 x 74.948 mm = 78.70 mm -> 79 mm.
+  const PitchResult p = choosePitch(4e9, degToRad(30), 0.0, 1e-3, 0.046, 1.05);
+  EXPECT_NEAR_REL(p.d_min_m, 1.05 * 0.0374740573 / 0.5, 1e-8);
+  EXPECT_NEAR_REL(p.d_x_m, 0.079, 1e-12) << p.reason;
+}
+
+TEST(SideRatio, RegionCornerDecidesNotTheCut) {
+  // At a = 15.2 mm, s1 = 1.75 covers theta 30..65 deg on the phi = 0 cut, but the region's corner
+  // (theta 65, phi 15 deg) is more than 5 dB below the maximum: the operating range does not
+  // hold the region.
+  SideRatioOptions o;
+  o.s1_values = {1.75};
+  o.theta_step = o.phi_step = degToRad(1.0);  // the design run's cuts
+  ReadRegion region;
+  region.theta_min = degToRad(30);
+  region.theta_max = degToRad(65);
+  region.phi_min = degToRad(-15);
+  region.phi_max = degToRad(15);
+  const SideRatioResult r = chooseSideRatio(0.0152, kF, region, 0.0, o);
+  const auto& c = r.curve.at(0);
+  std::printf("%s\n", r.reason.c_str());
+  EXPECT_LE(c.theta_min, region.theta_min + 1e-9);
+  EXPECT_GE(c.theta_max, region.theta_max - 1e-9);
+  EXPECT_LT(c.region_min_rel_db, -5.0) << "weakest at theta " << radToDeg(c.region_theta_worst) << ", phi "
+                                       << radToDeg(c.region_phi_worst);
+  EXPECT_NEAR(std::abs(radToDeg(c.region_phi_worst)), 15.0, 1e-9);
+  EXPECT_FALSE(c.covers);
+  EXPECT_NE(r.reason.find("NO candidate"), std::string::npos);
+}
+
+namespace {
+Requirements edgeRequirements(double phi_deg) {
+  Requirements req;
+  req.radar = readout::radarPreset("ti-iwr1443");
+  req.region.theta_min = degToRad(30);
+  req.region.theta_max = degToRad(60);
+  req.region.phi_min = degToRad(-phi_deg);
+  req.region.phi_max = degToRad(phi_deg);
+  req.region.max_range = 10.0;
+  req.snr_threshold = readout::fromDb(17.5);
+  req.payload = "100010";
+  req.fabrication.max_footprint_x = 0.65;
+  req.fabrication.max_footprint_y = 0.3;
+  req.fabrication.max_height = 0.025;
+  return req;
+}
+}  // namespace
+
+TEST(CrEdge, CapByHand) {
+  // Tilt 0: the CR's top is a1 cos 45 deg = 0.7071 a above the base; 25 mm - 3 mm base - 2 mm
+  // wall leave 20 mm: a <= 28.28 mm -> 28.2 mm on the 0.1 mm grid.
+  const Requirements req = edgeRequirements(10);
+  std::string by;
+  const double cap = crEdgeCap(req, 1.25, 0.0, 8, 0.0152, 1.0, &by);
+  EXPECT_EQ(by, "height");
+  const double top = mountedCrBox(cap, cap, roundUpToGrid(1.25 * cap, 1e-4), 0.0).max().z();
+  EXPECT_NEAR_REL(top / cap, std::sqrt(0.5), 1e-6);
+  EXPECT_NEAR_REL(cap, 0.0282, 1e-9);
+  // A footprint 100 mm wide: CR width a sqrt 2 + 2 x 3 mm margin <= 100 mm -> a <= 66.5 mm; with
+  // a tall limit the y footprint binds first... unless the x footprint does: 8 bits at d_x >= CR
+  // length 1.25 a: 8 x 1.25 a + 6 mm <= 650 mm -> a <= 64.4 mm.
+  Requirements wide = req;
+  wide.fabrication.max_height = 1.0;
+  wide.fabrication.max_footprint_y = 0.1;
+  const double capX = crEdgeCap(wide, 1.25, 0.0, 8, 0.0152, 1.0, &by);
+  EXPECT_EQ(by, "footprint x");
+  EXPECT_LT(capX, 0.0645);
+  EXPECT_GT(capX, 0.063);
+}
+
+TEST(CrEdge, RowsInPhaseAtPhiZeroKeepTheSmallestCr) {
+  const Requirements req = edgeRequirements(0);
+  SideRatioOptions so;
+  so.s1_values = {1.25, 2.0};
+  const SideRatioResult sr = chooseSideRatio(0.0152, kF, req.region, 0.0, so);
+  const CrEdgeResult e = growCrEdge(req, 0.0152, sr, 8, so);
+  std::printf("%s\n", e.reason.c_str());
+  EXPECT_TRUE(e.rows_coherent);
+  EXPECT_FALSE(e.grown);
+  EXPECT_EQ(e.a_m, 0.0152);
+}
+
+TEST(CrEdge, GrowsUntilTheWeakestRegionRcsMeetsTheBudget) {
+  const Requirements req = edgeRequirements(10);
+  SideRatioOptions so;
+  so.s1_values = {1.25, 2.0};
+  const SideRatioResult sr = chooseSideRatio(0.0152, kF, req.region, 0.0, so);
+  const double sigma0 = std::pow(10.0, sr.curve[sr.chosen].region_min_dbsm / 10.0);
+  const CrEdgeResult e = growCrEdge(req, 0.0152, sr, 8, so);
+  std::printf("%s\n", e.reason.c_str());
+  EXPECT_FALSE(e.rows_coherent) << "phi_c " << radToDeg(e.phi_coherent_max) << " deg";
+  EXPECT_LT(radToDeg(e.phi_coherent_max), 3.0);
+  ASSERT_TRUE(e.grown);
+  EXPECT_TRUE(e.met);
+  EXPECT_GE(e.sigma_worst_m2, e.sigma_required_m2);
+  EXPECT_GT(e.a_m, 0.0152);
+  // The a^4 law the growth steps use: the weakest region RCS grew about as (a / a0)^4 (SBR; the
+  // shape may have been re-chosen, and the worst point moves: 2 dB).
+  EXPECT_NEAR_DB(e.sigma_worst_m2, sigma0 * std::pow(e.a_m / 0.0152, 4.0), 2.0)
+      << "a0 15.2 mm, sigma0 " << 10 * std::log10(sigma0) << " dBsm, a " << e.a_m * 1e3 << " mm";
+  // Not more than one grid step beyond what the budget needs (the steps land on it from below).
+  EXPECT_LT(e.a_m, 0.0152 * std::pow(e.sigma_required_m2 / sigma0, 0.25) * 1.1);
+}
+
 TEST(Framing, FirstAndLastBitsAreOne) {
   EXPECT_EQ(frameBits("100010"), "11000101");  // the MilliSign tag
   EXPECT_EQ(frameBits(""), "11");
