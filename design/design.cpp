@@ -62,7 +62,7 @@ Design designTag(const Requirements& req, const DesignOptions& optIn) {
   d.reasons["a3_m"] = "a3 = s1 a1 = " + fmt("%.3g", d.s1) + " * " + fmt("%.1f", d.a1 * 1e3) + " mm, on the " +
                       fmt("%.3g", req.fabrication.grid * 1e3) + " mm grid: " + fmt("%.1f", d.a3 * 1e3) + " mm";
   if (!d.side_ratio.curve[d.side_ratio.chosen].covers)
-    d.warnings.push_back("no swept s1 covers the required theta range");
+    d.warnings.push_back("no swept s1 holds the whole required region within the operating range (see the s1 reason)");
 
   // 3. Pitch.
   const Eigen::AlignedBox3d box = mountedCrBox(d.a1, d.a2, d.a3, d.tilt);
