@@ -48,6 +48,9 @@ if(TAGFORGE_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
+# [scale] install rules and the CMake package (cmake --install; find_package(tagforge))
+include(cmake/install.cmake)
+
 # [hardening] fuzz targets
 if(TAGFORGE_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -76,6 +76,27 @@ tagforge_add_tests(tagforge_tests_readout
 
 
 # ---- [scale] python and install tests ----
+# The Python module's unittest script, on the interpreter the module was built for.
+if(TAGFORGE_PYTHON_MODULE)
+  add_test(NAME tagforge_python
+    COMMAND ${TAGFORGE_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tagforge.py -v)
+  set_tests_properties(tagforge_python PROPERTIES TIMEOUT 120
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;TAGFORGE_SOURCE_DIR=${PROJECT_SOURCE_DIR};TAGFORGE_CLI=$<TARGET_FILE:tagforge>")
+endif()
+# cmake --install of this build into a fresh prefix, then examples/consumer configured, built and
+# run against it (find_package(tagforge), tagforge::em).
+set(tf_install_args -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer_work "-DGENERATOR=${CMAKE_GENERATOR}"
+  -DCXX=${CMAKE_CXX_COMPILER})
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  list(APPEND tf_install_args -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER})
+endif()
+if(TAGFORGE_PYTHON_MODULE)
+  list(APPEND tf_install_args -DPYTHON=${TAGFORGE_PYTHON_EXECUTABLE} -DPYTHON_DIR=${TAGFORGE_PYTHON_INSTALL_DIR})
+endif()
+add_test(NAME tagforge_install_consumer
+  COMMAND ${CMAKE_COMMAND} ${tf_install_args} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer.cmake)
+set_tests_properties(tagforge_install_consumer PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
 
 # ---- [scale] MPI and resume tests ----
