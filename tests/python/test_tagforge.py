@@ -1,0 +1,295 @@
+"""Tests of the tagforge Python module (ctest: tagforge_python).
+
+Run by ctest with the interpreter the module was built for and PYTHONPATH=build/python;
+TAGFORGE_SOURCE_DIR names the source tree (examples) and TAGFORGE_CLI the command, whose
+outputs the module must reproduce: the same RCS map files, the same design, checks and readouts.
+"""
+import json
+import math
+import os
+import subprocess
+import tempfile
+import unittest
+
+import numpy as np
+
+import tagforge as tf
+
+SOURCE = os.environ.get("TAGFORGE_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+CLI = os.environ.get("TAGFORGE_CLI", "")
+EXAMPLES = os.path.join(SOURCE, "examples")
+C = 299792458.0
+
+
+def example(name):
+    return os.path.join(EXAMPLES, name)
+
+
+def run_cli(*args, expect=0):
+    p = subprocess.run([CLI, "-q", *args], capture_output=True, text=True)
+    if p.returncode != expect:
+        raise AssertionError(f"tagforge {' '.join(args)}: exit {p.returncode}, expected {expect}\n{p.stderr}")
+    return p
+
+
+def cli_json(*args, expect=0):
+    return json.loads(run_cli(*args, "--json", expect=expect).stdout)
+
+
+class TempDirTest(unittest.TestCase):
+    def setUp(self):
+        self._tmp = tempfile.TemporaryDirectory(prefix="tagforge_py_")
+        self.tmp = self._tmp.name
+
+    def tearDown(self):
+        self._tmp.cleanup()
+
+    def path(self, name):
+        return os.path.join(self.tmp, name)
+
+    def assertSameNumbers(self, got, want, path="", rel=0.0):
+        """Recursive equality of JSON-like values; floats to rel (0: exact)."""
+        if isinstance(want, dict):
+            self.assertIsInstance(got, dict, path)
+            for k, v in want.items():
+                self.assertIn(k, got, f"{path}/{k} missing")
+                self.assertSameNumbers(got[k], v, f"{path}/{k}", rel)
+        elif isinstance(want, list):
+            got = list(got)
+            self.assertEqual(len(got), len(want), f"{path}: lengths")
+            for i, (g, w) in enumerate(zip(got, want)):
+                self.assertSameNumbers(g, w, f"{path}/{i}", rel)
+        elif isinstance(want, float) and not isinstance(want, bool):
+            self.assertTrue(math.isclose(float(got), want, rel_tol=rel, abs_tol=0.0) or float(got) == want,
+                            f"{path}: got {got!r}, want {want!r} (rel {rel})")
+        else:
+            self.assertEqual(got, want, path)
+
+
+class MeshTest(TempDirTest):
+    def test_plate_spec_gives_arrays(self):
+        m = tf.build_mesh({"type": "plate", "width": "120 mm", "height": "80 mm"})
+        v, f = m.vertices, m.faces
+        self.assertEqual(v.shape, (m.num_vertices, 3))
+        self.assertEqual(f.shape, (m.num_faces, 3))
+        self.assertEqual(v.dtype, np.float64)
+        self.assertTrue((f < m.num_vertices).all())
+        self.assertAlmostEqual(m.area_m2, 0.12 * 0.08, places=12)
+        np.testing.assert_allclose(m.bbox, [[-0.06, -0.04, 0], [0.06, 0.04, 0]], atol=1e-12)
+        # The plate faces +z: every normal is (0, 0, 1).
+        np.testing.assert_allclose(m.normals, np.tile([0, 0, 1.0], (m.num_faces, 1)), atol=1e-12)
+        self.assertEqual(len(m.labels), m.num_faces)
+
+    def test_tag_spec_parts_match_cli_info(self):
+        spec = example("millisign_8bit.json")
+        m = tf.build_mesh(spec)
+        parts = {p["name"]: p for p in m.parts()}
+        self.assertEqual(sorted(set(m.labels)), sorted(parts))
+        self.assertEqual(sum(p["triangles"] for p in parts.values()), m.num_faces)
+        self.assertAlmostEqual(sum(p["area_m2"] for p in parts.values()), m.area_m2, delta=1e-12 * m.area_m2)
+        # part_ids index part_names
+        names = m.part_names
+        self.assertEqual([names[i] for i in m.part_ids[:50]], m.labels[:50])
+        if CLI:
+            info = cli_json("info", spec)
+            self.assertEqual(info["triangles"], m.num_faces, info)
+
+    def test_mesh_from_arrays_round_trip(self):
+        v = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], dtype=float) * 0.05
+        f = np.array([[0, 1, 2], [0, 2, 3]])
+        m = tf.Mesh(v, f, parts=["a", "b"])
+        np.testing.assert_array_equal(m.vertices, v)
+        np.testing.assert_array_equal(m.faces, f)
+        self.assertEqual(m.labels, ["a", "b"])
+        self.assertAlmostEqual(m.area_m2, 0.0025, places=14)
+        out = self.path("sq.obj")
+        m.write(out, units="mm")
+        back = tf.read_mesh(out, units="mm")
+        self.assertAlmostEqual(back.area_m2, m.area_m2, places=12)
+
+    def test_bad_arrays_are_input_errors(self):
+        v = np.zeros((3, 3))
+        with self.assertRaises(tf.InputError) as cm:
+            tf.Mesh(v, np.array([[0, 1, 3]]))
+        self.assertEqual(cm.exception.file, "faces")
+        self.assertEqual(cm.exception.pointer, "/0/2")
+        self.assertIn("out of range", str(cm.exception))
+        with self.assertRaises(ValueError):  # InputError is a ValueError
+            tf.Mesh(np.zeros((3, 2)), np.array([[0, 1, 2]]))
+
+
+class ErrorTest(TempDirTest):
+    def test_same_message_as_cli(self):
+        bad = self.path("bad.json")
+        with open(bad, "w") as fh:
+            json.dump({"type": "plate", "width": "10 mm", "height": "10 mm", "colour": "red"}, fh)
+        with self.assertRaises(tf.InputError) as cm:
+            tf.build_mesh(bad)
+        e = cm.exception
+        self.assertEqual((e.file, e.pointer), (bad, "/colour"))
+        self.assertEqual(str(e), f"{e.file}: {e.pointer}: {e.message}")
+        if CLI:
+            p = run_cli("mesh", bad, "-o", self.path("x.stl"), expect=2)
+            self.assertEqual(p.stderr.strip(), "error: " + str(e))
+            self.assertFalse(os.path.exists(self.path("x.stl")))
+
+    def test_dict_input_names_the_pointer(self):
+        with self.assertRaises(tf.InputError) as cm:
+            tf.design({"radar": {"preset": "ti-iwr1443"}, "payload": "101"})
+        self.assertEqual(cm.exception.file, "<requirements>")
+        self.assertTrue(cm.exception.pointer.startswith("/"), cm.exception.pointer)
+
+    def test_bad_arguments(self):
+        m = tf.build_mesh({"type": "plate", "width": 0.05, "height": 0.05})
+        with self.assertRaises(tf.InputError) as cm:
+            tf.rcs(m, freq_hz="79 parsecs", theta_deg=0)
+        self.assertEqual(cm.exception.file, "freq_hz")
+        with self.assertRaises(tf.InputError):
+            tf.rcs(m, 79e9, theta_deg=200)
+        with self.assertRaises(tf.InputError):
+            tf.rcs(m, 79e9, 0, pols="XY")
+        with self.assertRaises(tf.InputError):
+            tf.rcs(m, 79e9, 0, output=self.path("map.txt"))
+
+
+class RcsTest(TempDirTest):
+    def test_plate_po_matches_closed_form(self):
+        a, f = 0.1, 10e9
+        lam = C / f
+        m = tf.build_mesh({"type": "plate", "width": a, "height": a})
+        r = tf.rcs(m, f, [0.0, 3.0, 6.0], pols=["VV", "HH"], method="po")
+        self.assertEqual(r.s.shape, (1, 3, 1, 2))
+        self.assertEqual(r.pols, ["VV", "HH"])
+        np.testing.assert_array_equal(r.theta_deg, [0, 3, 6])
+        k = 2 * math.pi / lam
+        for i, th in enumerate(np.radians([0.0, 3.0, 6.0])):
+            x = k * a * math.sin(th)
+            sinc = 1.0 if x == 0 else math.sin(x) / x
+            want = 4 * math.pi * a**4 / lam**2 * math.cos(th) ** 2 * sinc**2
+            for p in range(2):
+                got = r.rcs_m2[0, i, 0, p]
+                self.assertLess(abs(got - want) / want, 1e-3, f"theta {math.degrees(th)} pol {p}: {got} vs {want}")
+        np.testing.assert_allclose(r.rcs_m2, np.abs(r.s) ** 2, rtol=1e-15)
+        np.testing.assert_allclose(r.rcs_dbsm, 10 * np.log10(r.rcs_m2), rtol=1e-12)
+
+    @unittest.skipUnless(CLI, "TAGFORGE_CLI not set")
+    def test_files_equal_the_cli(self):
+        spec = example("cr_millisign.json")
+        grid = dict(theta="0:30:15", phi="0,20", freq="77GHz,79GHz")
+        a, b = self.path("cli.csv"), self.path("py.csv")
+        run_cli("rcs", spec, "--freq", grid["freq"], "--theta", grid["theta"], "--phi", grid["phi"],
+                "--pol", "VV,HV", "--rays-per-lambda", "4", "-o", a)
+        r = tf.rcs(spec, grid["freq"], grid["theta"], grid["phi"], pols="VV,HV", rays_per_lambda=4, output=b,
+                   threads=1)
+        with open(a, "rb") as fa, open(b, "rb") as fb:
+            self.assertEqual(fa.read(), fb.read(), "CSV bytes differ between the CLI and tagforge.rcs")
+        with open(a[:-4] + ".json") as fa, open(b[:-4] + ".json") as fb:
+            ja, jb = json.load(fa), json.load(fb)
+        for j in (ja, jb):
+            j.pop("wall_time_s")
+        self.assertEqual(ja, jb)
+        # The numpy samples are the CSV's, in frequency x theta x phi x pol order.
+        rows = np.genfromtxt(a, delimiter=",", names=True, dtype=None, encoding="utf-8")
+        s = np.array([complex(x["s_re"], x["s_im"]) for x in rows]).reshape(r.s.shape)
+        np.testing.assert_allclose(r.s, s, rtol=1e-9, atol=1e-15)
+        back = tf.read_rcs_map(b)
+        np.testing.assert_array_equal(back.s, s)
+        self.assertEqual(back.meta["input_sha256"], r.meta["input_sha256"])
+        self.assertEqual(r.meta["extra"]["directions"], 3 * 2)
+        # Interpolation at a grid point returns the sample.
+        self.assertAlmostEqual(back.interpolate_rcs(79e9, 15, 20, "VV"), float(np.abs(s[1, 1, 1, 0]) ** 2),
+                               delta=1e-9 * float(np.abs(s[1, 1, 1, 0]) ** 2))
+
+    def test_thread_count_does_not_change_the_map(self):
+        spec = {"type": "trihedral", "a1": "20 mm", "a2": "20 mm", "a3": "20 mm", "faces": "triangular"}
+        one = tf.rcs(spec, 79e9, [10, 30, 50], [0, 45], pols="VV", rays_per_lambda=3, threads=1)
+        two = tf.rcs(spec, 79e9, [10, 30, 50], [0, 45], pols="VV", rays_per_lambda=3, threads=2)
+        np.testing.assert_array_equal(one.s, two.s)
+
+
+class DesignTest(TempDirTest):
+    @classmethod
+    def setUpClass(cls):
+        # One design run (a few seconds of SBR) shared by the tests of this class.
+        cls.design = tf.design(example("requirements_pass.json"))
+
+    @unittest.skipUnless(CLI, "TAGFORGE_CLI not set")
+    def test_design_and_check_equal_the_cli(self):
+        req = example("requirements_pass.json")
+        out = self.path("d")
+        want = cli_json("design", req, "-o", out)
+        d = self.design
+        for k in ("a1_m", "a2_m", "a3_m", "s1", "tilt_deg", "d_x_m", "n_y", "p_y_m", "bits", "footprint_m",
+                  "height_m", "predicted_range_m", "warnings"):
+            self.assertSameNumbers(d[k], want[k], k)
+        self.assertEqual(d["spec"]["type"], "cr_array_tag")
+        self.assertIn("cr_size", d["tradeoff"])
+        # The dict checks like the file the CLI wrote.
+        got = tf.check(d)
+        ref = cli_json("check", os.path.join(out, "design.json"))
+        self.assertEqual(got["pass"], ref["pass"])
+        self.assertEqual([r["id"] for r in got["rules"]], [r["id"] for r in ref["rules"]])
+        for g, w in zip(got["rules"], ref["rules"]):
+            self.assertEqual(g["pass"], w["pass"], g["id"])
+            self.assertSameNumbers(g["value"], w["value"], g["id"] + "/value", rel=1e-12)
+            self.assertEqual(g["message"], w["message"])
+        self.assertTrue(got["pass"])
+
+    def test_check_flags_a_failing_design(self):
+        # Shrinking the footprint limit below the design's own footprint must fail that rule only.
+        with open(example("requirements_pass.json")) as fh:
+            req = json.load(fh)
+        d = self.design
+        fx, fy = d["footprint_m"]
+        req["fabrication"]["max_footprint"] = [fx * 0.5, fy]
+        res = tf.check(d, requirements=req, run_em=False, run_solid=False, run_readout=False)
+        self.assertFalse(res["pass"])
+        failed = [r["id"] for r in res["rules"] if not r["pass"]]
+        self.assertEqual(failed, ["footprint"], res["rules"])
+
+
+class ReadoutTest(TempDirTest):
+    @unittest.skipUnless(CLI, "TAGFORGE_CLI not set")
+    def test_slant_equals_the_cli(self):
+        tag = example("millisign_8bit.json")
+        want = cli_json("readout", "slant", tag, "--at", "3,40,0", "--frames", "2", "--seed", "7",
+                        "--rays-per-lambda", "4")
+        got = tf.readout_slant(tag, at=(3, 40, 0), frames=2, seed=7, rays_per_lambda=4)
+        self.assertSameNumbers(got, want)
+        self.assertEqual(got["decoded"], got["expected"])
+        self.assertEqual(got["cloud"].shape[1], len(got["cloud_columns"]))
+        self.assertGreater(got["cloud"].shape[0], 0)
+
+    @unittest.skipUnless(CLI, "TAGFORGE_CLI not set")
+    def test_fsk_equals_the_cli(self):
+        sc = {"radar": {"preset": "tinyrad-outdoor", "chirps": 64, "boresight": [1, 0, 0], "array_axis": [0, 1, 0]},
+              "mode": "range",
+              "tag_grid": {"nx": 3, "ny": 1, "x": ["20 m", "60 m"], "y": [0, 0], "z": 0, "fm": ["40 kHz", "60 kHz"],
+                           "rcs": "0 dBsm"},
+              "clutter": [{"position": ["35 m", "2 m", 0], "rcs": "20 dBsm"}]}
+        path = self.path("fsk.json")
+        with open(path, "w") as fh:
+            json.dump(sc, fh)
+        want = cli_json("readout", "fsk", path, "--seed", "3")
+        got = tf.readout_fsk(sc, seed=3)
+        for k in ("seconds", "synthesis_seconds"):
+            want.pop(k)
+        self.assertSameNumbers(got, want)
+        self.assertEqual(got["detected"], 3)
+        self.assertLess(got["median_error_m"], 0.05)
+
+    @unittest.skipUnless(CLI, "TAGFORGE_CLI not set")
+    def test_sar_equals_the_cli(self):
+        sc = example("sar_fig2a.json")
+        img = self.path("img.csv")
+        want = cli_json("readout", "sar", sc, "--image", img)
+        got = tf.readout_sar(sc, image=True)
+        want.pop("seconds")
+        self.assertSameNumbers(got, want)
+        rows = np.loadtxt(img, delimiter=",", skiprows=1)
+        np.testing.assert_allclose(got["image"], rows, rtol=1e-5, atol=1e-6)  # CSV keeps 6 digits
+        self.assertTrue(got["pass"])
+
+
+if __name__ == "__main__":
+    unittest.main()
