@@ -34,6 +34,17 @@ if(TARGET tagforge)
   list(APPEND tf_install_targets tagforge)
 endif()
 
+# Optional dependencies appear in the config only when a library links them (the [scale] MPI
+# sweeps link MPI when it is found): scan the link lists of what is installed.
+set(TAGFORGE_CONFIG_NEEDS_MPI OFF)
+foreach(t ${tf_install_targets})
+  get_target_property(tf_libs ${t} LINK_LIBRARIES)
+  get_target_property(tf_ilibs ${t} INTERFACE_LINK_LIBRARIES)
+  if("${tf_libs};${tf_ilibs}" MATCHES "MPI::")
+    set(TAGFORGE_CONFIG_NEEDS_MPI ON)
+  endif()
+endforeach()
+
 install(TARGETS ${tf_install_targets}
   EXPORT tagforgeTargets
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
