@@ -145,6 +145,7 @@ RcsMap runRcs(const pyb::object& input, const pyb::object& freqObj, const pyb::o
       if (fs::exists(out) && fs::exists(in.input) && fs::equivalent(out, in.input, ec))
         throw InputError(outPath, "", "the map (or its sidecar " + sidecarPath(outPath) + ") would overwrite the input " + in.input);
   }
+  if (in.surface.empty()) throw InputError(in.input, "", "the geometry has no faces");
   const geometry::VaaTagParams* vaa = in.spec ? std::get_if<geometry::VaaTagParams>(&in.spec->shape) : nullptr;
   if (method == "auto") method = vaa ? "vaa" : "sbr";
   if (method != "sbr" && method != "po" && method != "vaa")
@@ -212,7 +213,13 @@ void bindEm(pyb::module_& m) {
       .def(
           "interpolate_rcs",
           [](const RcsMap& r, double f, double theta_deg, double phi_deg, const std::string& pol) {
-            return r.interpolateRcs(f, theta_deg * kPi / 180, phi_deg * kPi / 180, parsePol(pol));
+            Pol p;
+            try {
+              p = parsePol(pol);
+            } catch (const std::invalid_argument& e) {
+              throw InputError("pol", "", e.what());
+            }
+            return r.interpolateRcs(f, theta_deg * kPi / 180, phi_deg * kPi / 180, p);
           },
           pyb::arg("freq_hz"), pyb::arg("theta_deg"), pyb::arg("phi_deg"), pyb::arg("pol") = "VV",
           "Trilinear interpolation of sigma in dB inside the grid, returned in m^2")

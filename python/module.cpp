@@ -30,6 +30,11 @@ PYBIND11_MODULE(tagforge, m) {
     }
   });
 
+  // For the test of the mapping above: a broken internal invariant, as TF_CHECK reports it.
+  m.def(
+      "_internal_error_for_tests", [](int a, int b) { TF_CHECK_EQ(a, b); }, pyb::arg("a"), pyb::arg("b"),
+      "Raises RuntimeError (a failed TF_CHECK_EQ) unless a == b; used by tests/python");
+
   tagforge::py::bindGeometry(m);
   tagforge::py::bindEm(m);
   tagforge::py::bindDesign(m);

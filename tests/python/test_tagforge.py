@@ -133,6 +133,19 @@ class ErrorTest(TempDirTest):
             self.assertEqual(p.stderr.strip(), "error: " + str(e))
             self.assertFalse(os.path.exists(self.path("x.stl")))
 
+    def test_internal_error_is_runtime_error(self):
+        tf._internal_error_for_tests(2, 2)
+        with self.assertRaises(RuntimeError) as cm:
+            tf._internal_error_for_tests(1, 2)
+        self.assertNotIsInstance(cm.exception, ValueError)
+        self.assertIn("check failed: a == b (1 vs 2)", str(cm.exception))
+
+    def test_empty_mesh_is_input_error(self):
+        empty = tf.Mesh(np.zeros((0, 3)), np.zeros((0, 3), dtype=int))
+        with self.assertRaises(tf.InputError) as cm:
+            tf.rcs(empty, 79e9, 0)
+        self.assertEqual(str(cm.exception), "<mesh>: the geometry has no faces")
+
     def test_dict_input_names_the_pointer(self):
         with self.assertRaises(tf.InputError) as cm:
             tf.design({"radar": {"preset": "ti-iwr1443"}, "payload": "101"})
@@ -150,6 +163,13 @@ class ErrorTest(TempDirTest):
             tf.rcs(m, 79e9, 0, pols="XY")
         with self.assertRaises(tf.InputError):
             tf.rcs(m, 79e9, 0, output=self.path("map.txt"))
+        r = tf.rcs(m, 79e9, [0, 10], method="po", pols="VV")
+        with self.assertRaises(tf.InputError) as cm:
+            r.interpolate_rcs(79e9, 20, 0)
+        self.assertIn("theta", str(cm.exception))
+        with self.assertRaises(tf.InputError) as cm:
+            r.interpolate_rcs(79e9, 5, 0, "QQ")
+        self.assertEqual(cm.exception.file, "pol")
 
 
 class RcsTest(TempDirTest):
