@@ -8,6 +8,8 @@
 #include "design/design.h"
 #include "design/rules.h"
 #include "em/rcs_map.h"
+#include "em/sbr.h"
+#include "em/sweep.h"
 #include "geometry/mesh_io.h"
 #include "geometry/solid.h"
 #include "geometry/spec.h"
@@ -38,17 +40,31 @@ pyb::dict runDesign(const pyb::object& reqObj, const pyb::object& outdirObj) {
   }
   const Json dj = design::designJson(d);
   if (!outdir.empty()) {
-    // The files of `tagforge design` that need no further RCS sweep: the design, the tag spec,
-    // the trade-off curves, the surface and the solid.
+    // The files `tagforge design` writes, computed the same way.
     namespace fs = std::filesystem;
     const Json spec = design::designSpecJson(d);
     const geometry::Spec tagSpec = geometry::parseSpec(spec, (fs::path(outdir) / "tag.json").string());
     const geometry::Mesh surface = geometry::buildSurface(tagSpec);
     geometry::Solid solid;
+    em::SweepResult rcs;
     {
       pyb::gil_scoped_release release;
       solid = geometry::unionPieces(geometry::buildPieces(tagSpec));
+      // The whole tag over the required region, on the grid `tagforge design` uses.
+      em::SbrSolver sbr(surface, em::SbrOptions{10.0, 10, 0});
+      em::SweepSpec sw;
+      sw.freqs_hz = {req.radar.center_freq_hz};
+      const double step = 5.0 * kPi / 180.0;
+      for (double t = req.region.theta_min; t <= req.region.theta_max + 1e-9; t += step) sw.theta.push_back(t);
+      for (double p = req.region.phi_min; p <= req.region.phi_max + 1e-9; p += step) sw.phi.push_back(p);
+      sw.pols = {em::Pol::VV, em::Pol::HH};
+      rcs = em::runSweep(sbr, sw);
     }
+    rcs.map.meta.tool_version = kVersion;
+    rcs.map.meta.input = (fs::path(outdir) / "tag.json").string();
+    rcs.map.meta.input_sha256 = sha256Hex(spec.dump(2) + "\n");
+    rcs.map.meta.rays_per_lambda = 10.0;
+    rcs.map.meta.max_bounces = 10;
     fs::create_directories(outdir);
     const fs::path dir(outdir);
     writeFileAtomic((dir / "design.json").string(), dj.dump(2) + "\n");
@@ -56,6 +72,7 @@ pyb::dict runDesign(const pyb::object& reqObj, const pyb::object& outdirObj) {
     writeFileAtomic((dir / "tradeoff.json").string(), design::tradeoffJson(d).dump(2) + "\n");
     geometry::writeMesh(surface, (dir / "tag_surface.stl").string(), 1.0);
     geometry::writeMesh(solid.mesh, (dir / "tag_solid_mm.stl").string(), 1e-3);
+    em::writeRcsMap(rcs.map, (dir / "tag_rcs.csv").string());
     em::RcsMap cr = d.array_size.cr_region_map;
     if (!cr.s.empty()) {
       cr.meta.tool_version = kVersion;
@@ -109,8 +126,8 @@ pyb::dict runCheck(const pyb::object& designObj, const pyb::object& reqObj, bool
 void bindDesign(pyb::module_& m) {
   m.def("design", &runDesign, pyb::arg("requirements"), pyb::arg("output_dir") = pyb::none(),
         "Requirements (path, dict or JSON string) -> the design dict of design.json (a1_m ... predicted_range_m, "
-        "reasons, evidence, spec, requirements) plus 'tradeoff'. output_dir: also write design.json, tag.json, "
-        "tradeoff.json, tag_surface.stl, tag_solid_mm.stl and cr_rcs.csv there");
+        "reasons, evidence, spec, requirements) plus 'tradeoff'. output_dir: also write the files of `tagforge design -o` "
+        "there (design.json, tag.json, tradeoff.json, tag_surface.stl, tag_solid_mm.stl, tag_rcs.csv, cr_rcs.csv)");
   m.def("check", &runCheck, pyb::arg("design"), pyb::arg("requirements") = pyb::none(), pyb::arg("run_em") = true,
         pyb::arg("run_solid") = true, pyb::arg("run_readout") = true, pyb::arg("readout_frames") = 8,
         "Design-rule checks of a design (design.json path, or the dict tagforge.design returns): "

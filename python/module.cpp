@@ -13,8 +13,9 @@ PYBIND11_MODULE(tagforge, m) {
   m.doc() = "tagforge: design passive radar tags and prove they work (Python bindings of the C++ library)";
   m.attr("__version__") = tagforge::kVersion;
 
-  // The exception class lives as long as the module (pybind11's documented static pattern).
-  static pyb::exception<tagforge::InputError> inputError(m, "InputError", PyExc_ValueError);
+  // The exception class lives as long as the process: never destroyed, so no Python object is
+  // released after the interpreter has finalized.
+  static auto& inputError = *new pyb::exception<tagforge::InputError>(m, "InputError", PyExc_ValueError);
   inputError.doc() = "Bad user input (spec, requirements, scenario, argument): str(e) is the CLI's message";
   pyb::register_exception_translator([](std::exception_ptr p) {
     try {

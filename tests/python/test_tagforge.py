@@ -231,7 +231,13 @@ class DesignTest(TempDirTest):
     @classmethod
     def setUpClass(cls):
         # One design run (a few seconds of SBR) shared by the tests of this class.
-        cls.design = tf.design(example("requirements_pass.json"))
+        cls._outdir = tempfile.TemporaryDirectory(prefix="tagforge_py_design_")
+        cls.outdir = os.path.join(cls._outdir.name, "d")
+        cls.design = tf.design(example("requirements_pass.json"), output_dir=cls.outdir)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls._outdir.cleanup()
 
     @unittest.skipUnless(CLI, "TAGFORGE_CLI not set")
     def test_design_and_check_equal_the_cli(self):
@@ -244,6 +250,30 @@ class DesignTest(TempDirTest):
             self.assertSameNumbers(d[k], want[k], k)
         self.assertEqual(d["spec"]["type"], "cr_array_tag")
         self.assertIn("cr_size", d["tradeoff"])
+        # output_dir holds the CLI's files: equal bytes, up to the timings.
+        self.assertEqual(sorted(os.listdir(self.outdir)), sorted(os.listdir(out)))
+        for name in sorted(os.listdir(out)):
+            with open(os.path.join(out, name), "rb") as fa, open(os.path.join(self.outdir, name), "rb") as fb:
+                a, b = fa.read(), fb.read()
+            if name in ("design.json", "tag_rcs.json", "cr_rcs.json"):
+                ja, jb = json.loads(a), json.loads(b)
+                for j in (ja, jb):
+                    j.pop("wall_time_s", None)
+                    j.get("evidence", {}).pop("seconds", None)
+                if name == "tag_rcs.json":  # the input path names each run's own folder
+                    self.assertEqual(ja.pop("input"), os.path.join(out, "tag.json"))
+                    self.assertEqual(jb.pop("input"), os.path.join(self.outdir, "tag.json"))
+                self.assertEqual(ja, jb, name)
+            elif name == "tag_solid_mm.stl":
+                # CGAL's union lists its faces in a run-dependent order (two CLI runs differ too):
+                # the same solid, not the same bytes.
+                ma, mb = tf.read_mesh(os.path.join(out, name), "mm"), tf.read_mesh(os.path.join(self.outdir, name), "mm")
+                self.assertEqual((ma.num_vertices, ma.num_faces), (mb.num_vertices, mb.num_faces))
+                self.assertAlmostEqual(ma.area_m2, mb.area_m2, delta=1e-9 * ma.area_m2)
+                self.assertAlmostEqual(ma.signed_volume_m3, mb.signed_volume_m3, delta=1e-9 * ma.signed_volume_m3)
+                np.testing.assert_allclose(ma.bbox, mb.bbox, rtol=0, atol=1e-9)
+            else:
+                self.assertEqual(a, b, name)
         # The dict checks like the file the CLI wrote.
         got = tf.check(d)
         ref = cli_json("check", os.path.join(out, "design.json"))
