@@ -107,6 +107,23 @@ class MeshTest(TempDirTest):
         back = tf.read_mesh(out, units="mm")
         self.assertAlmostEqual(back.area_m2, m.area_m2, places=12)
 
+    def test_fabrication_solid(self):
+        spec = {"type": "plate", "width": "50 mm", "height": "40 mm"}
+        solid, report = tf.build_solid(spec)
+        self.assertTrue(solid.is_closed)
+        self.assertTrue(report["closed"] and report["manifold"] and not report["self_intersecting"])
+        self.assertAlmostEqual(report["volume_m3"], solid.signed_volume_m3, delta=1e-9 * report["volume_m3"])
+        # 50 x 40 mm plate on its default 2 mm base: 4 cm^3 of aluminium.
+        self.assertAlmostEqual(report["volume_m3"], 0.05 * 0.04 * 0.002, delta=1e-9 * 4e-6)
+        self.assertAlmostEqual(report["mass_kg"], report["volume_m3"] * 2700.0, delta=1e-9)
+        if CLI:
+            path = self.path("plate.json")
+            with open(path, "w") as fh:
+                json.dump(spec, fh)
+            info = cli_json("mesh", path, "--solid", "-o", self.path("plate.stl"))
+            self.assertEqual(info["triangles"], solid.num_faces)
+            self.assertSameNumbers(report["volume_m3"], info["volume_m3"], "volume_m3", rel=1e-12)
+
     def test_bad_arrays_are_input_errors(self):
         v = np.zeros((3, 3))
         with self.assertRaises(tf.InputError) as cm:
