@@ -36,6 +36,21 @@ def cli_json(*args, expect=0):
     return json.loads(run_cli(*args, "--json", expect=expect).stdout)
 
 
+class CliRun:
+    """`tagforge ARGS --json` started now, read by result(): the CLI and the module then share the cores."""
+
+    def __init__(self, *args):
+        self.args = args
+        self.proc = subprocess.Popen([CLI, "-q", *args, "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                     text=True)
+
+    def result(self):
+        out, err = self.proc.communicate()
+        if self.proc.returncode != 0:
+            raise AssertionError(f"tagforge {' '.join(self.args)}: exit {self.proc.returncode}\n{err}")
+        return json.loads(out)
+
+
 class TempDirTest(unittest.TestCase):
     def setUp(self):
         self._tmp = tempfile.TemporaryDirectory(prefix="tagforge_py_")
@@ -250,7 +265,10 @@ class DesignTest(TempDirTest):
         # One design run (a few seconds of SBR) shared by the tests of this class.
         cls._outdir = tempfile.TemporaryDirectory(prefix="tagforge_py_design_")
         cls.outdir = os.path.join(cls._outdir.name, "d")
+        cls.cli_out = os.path.join(cls._outdir.name, "cli")
+        cli = CliRun("design", example("requirements_pass.json"), "-o", cls.cli_out) if CLI else None
         cls.design = tf.design(example("requirements_pass.json"), output_dir=cls.outdir)
+        cls.cli_design = cli.result() if cli else None
 
     @classmethod
     def tearDownClass(cls):
@@ -258,9 +276,8 @@ class DesignTest(TempDirTest):
 
     @unittest.skipUnless(CLI, "TAGFORGE_CLI not set")
     def test_design_and_check_equal_the_cli(self):
-        req = example("requirements_pass.json")
-        out = self.path("d")
-        want = cli_json("design", req, "-o", out)
+        out = self.cli_out
+        want = self.cli_design
         d = self.design
         for k in ("a1_m", "a2_m", "a3_m", "s1", "tilt_deg", "d_x_m", "n_y", "p_y_m", "bits", "footprint_m",
                   "height_m", "predicted_range_m", "warnings"):
@@ -292,8 +309,9 @@ class DesignTest(TempDirTest):
             else:
                 self.assertEqual(a, b, name)
         # The dict checks like the file the CLI wrote.
+        cli = CliRun("check", os.path.join(out, "design.json"))
         got = tf.check(d)
-        ref = cli_json("check", os.path.join(out, "design.json"))
+        ref = cli.result()
         self.assertEqual(got["pass"], ref["pass"])
         self.assertEqual([r["id"] for r in got["rules"]], [r["id"] for r in ref["rules"]])
         for g, w in zip(got["rules"], ref["rules"]):
@@ -319,9 +337,9 @@ class ReadoutTest(TempDirTest):
     @unittest.skipUnless(CLI, "TAGFORGE_CLI not set")
     def test_slant_equals_the_cli(self):
         tag = example("millisign_8bit.json")
-        want = cli_json("readout", "slant", tag, "--at", "3,40,0", "--frames", "2", "--seed", "7",
-                        "--rays-per-lambda", "4")
+        cli = CliRun("readout", "slant", tag, "--at", "3,40,0", "--frames", "2", "--seed", "7", "--rays-per-lambda", "4")
         got = tf.readout_slant(tag, at=(3, 40, 0), frames=2, seed=7, rays_per_lambda=4)
+        want = cli.result()
         self.assertSameNumbers(got, want)
         self.assertEqual(got["decoded"], got["expected"])
         self.assertEqual(got["cloud"].shape[1], len(got["cloud_columns"]))
@@ -337,8 +355,9 @@ class ReadoutTest(TempDirTest):
         path = self.path("fsk.json")
         with open(path, "w") as fh:
             json.dump(sc, fh)
-        want = cli_json("readout", "fsk", path, "--seed", "3")
+        cli = CliRun("readout", "fsk", path, "--seed", "3")
         got = tf.readout_fsk(sc, seed=3)
+        want = cli.result()
         for k in ("seconds", "synthesis_seconds"):
             want.pop(k)
         self.assertSameNumbers(got, want)
