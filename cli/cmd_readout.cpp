@@ -28,6 +28,8 @@
 #include "readout/fsk_scenario.h"
 #include "readout/readability.h"
 #include "readout/slant.h"
+#include "readout/capture.h"
+#include "cli/slant_setup.h"
 
 namespace tagforge::cli {
 
@@ -56,6 +58,36 @@ TagInput loadTagInput(const std::string& path) {
 
 Json numberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
+// An fsk capture of the scenario's one radar (TinyRad MAT-file or neutral .npy + sidecar).
+readout::CaptureCube loadFskCapture(const std::string& path, const std::string& format, const std::string& sidecar,
+                                    const readout::FskScenario& sc) {
+  if (sc.radars.size() != 1)
+    throw InputError(sc.file, "/radars", "a capture holds one radar's IF; the scenario has " + std::to_string(sc.radars.size()) + " radars");
+  const readout::FskRadar& radar = sc.radars[0];
+  const std::string fmt = !format.empty() ? format : std::filesystem::path(path).extension() == ".npy" ? "neutral" : "tinyrad";
+  if (fmt == "tinyrad") {
+    if (!sidecar.empty()) throw InputError("--radar-config", "", "a TinyRad capture is read with the scenario's radar; --radar-config does not apply");
+    return readout::readTinyradCapture(path, radar);
+  }
+  if (fmt != "neutral") throw InputError("--capture-format", "", "expected tinyrad or neutral for readout fsk, got \"" + fmt + "\"");
+  const std::string side = sidecar.empty() ? readout::sidecarPathFor(path) : sidecar;
+  readout::NeutralCapture nc = readout::readNeutralCapture(path, side);
+  if (nc.sidecar.engine != "fsk") throw InputError(side, "/engine", "the capture is for the \"" + nc.sidecar.engine + "\" engine, not fsk");
+  const readout::FskRadar& cr = *nc.sidecar.fsk_radar;
+  auto same = [&](const char* key, double a, double b) {
+    if (std::abs(a - b) > 1e-9 * std::max(std::abs(b), 1e-30))
+      throw InputError(side, std::string("/radar/") + key,
+                       "the capture's radar has " + std::to_string(a) + ", the scenario's " + std::to_string(b));
+  };
+  same("start_frequency", cr.f_start_hz, radar.f_start_hz);
+  same("bandwidth", cr.bandwidth_hz, radar.bandwidth_hz);
+  same("chirp_period", cr.period_s, radar.period_s);
+  same("sample_rate", cr.sample_rate_hz, radar.sample_rate_hz);
+  same("chirps", cr.chirps, radar.chirps);
+  same("rx_count", cr.rx_count, radar.rx_count);
+  return std::move(nc.cube);
+}
+
 Json tagJson(const readout::TagReadout& t, int frames) {
   return {{"name", t.name},
           {"decoded", t.decoded},
@@ -72,6 +104,82 @@ Json tagJson(const readout::TagReadout& t, int frames) {
 
 }  // namespace
 
+void parseAt(const std::string& at, SlantSetup& out) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : at + ",") {
+    if (c == ',') {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (parts.size() != 3) throw InputError("--at", "", "expected R,THETA,PHI (three values), got \"" + at + "\"");
+  double r, th, ph;
+  try {
+    r = parseQuantity(parts[0], Quantity::Length);
+    th = parseQuantity(parts[1], Quantity::Angle);
+    ph = parseQuantity(parts[2], Quantity::Angle);
+  } catch (const std::exception& e) {
+    throw InputError("--at", "", e.what());
+  }
+  if (!(r > 0) || r > 1e4) throw InputError("--at", "", "R must be in (0, 10 km]");
+  if (th < 0 || th > M_PI) throw InputError("--at", "", "THETA must be in [0, 180] deg");
+  out.r = r;
+  out.theta = th;
+  out.phi = ph;
+}
+
+SlantSetup setupSlant(const SlantArgs& a, const std::function<readout::RadarParams(const readout::RadarParams&)>& radarOverride) {
+  SlantSetup out;
+  TagInput in = loadTagInput(a.input);
+  readout::RadarParams radar = in.radar ? *in.radar : readout::radarPreset("ti-iwr1443");
+  if (!a.radar.empty()) {
+    const Json rj = loadJsonFile(a.radar);
+    ObjectReader rr(rj, a.radar, "");
+    radar = readout::parseRadar(rr);
+  }
+  if (radarOverride) radar = radarOverride(radar);
+  readout::SlantProcessing proc;
+  proc.max_range_m = radar.maxUnaliasedRange();
+  if (!a.processing.empty()) {
+    const Json pj = loadJsonFile(a.processing);
+    ObjectReader pr(pj, a.processing, "");
+    proc = readout::parseProcessing(pr, radar);
+  }
+  if (!a.engine.empty()) {
+    if (a.engine == "rootmusic") proc.engine = readout::Engine::RootMusic;
+    else if (a.engine == "fft") proc.engine = readout::Engine::Fft;
+    else throw InputError("--engine", "", "expected rootmusic or fft, got \"" + a.engine + "\"");
+  }
+  if (proc.music.order >= radar.samples)
+    throw InputError(a.processing.empty() ? "--radar" : a.processing, "/rootmusic/order",
+                     "Root-MUSIC order must be below the radar's samples per chirp");
+  readout::Scene scene;
+  if (!a.scene.empty()) scene = readout::loadScene(a.scene);
+  readout::SceneTag first;
+  first.name = "tag";
+  first.cr = in.tag;
+  scene.tags.insert(scene.tags.begin(), first);
+  std::shared_ptr<readout::CrAmplitudeModel> mapModel;
+  if (!a.crMap.empty()) {
+    auto map = std::make_shared<em::RcsMap>(em::readRcsMap(a.crMap));
+    mapModel = readout::mapCrModel(map, a.crMap);
+  }
+  for (auto& t : scene.tags) t.model = mapModel ? mapModel : readout::sbrCrModel(t.cr, a.raysPerLambda);
+  out.run.frames = a.frames;
+  out.run.seed = a.seed;
+  out.run.direct_sbr = a.directSbr;
+  out.run.direct.frequencies = a.directFrequencies;
+  out.run.direct.rays_per_lambda = a.raysPerLambda;
+  if (!a.at.empty()) parseAt(a.at, out);
+  out.radar = radar;
+  out.proc = proc;
+  out.scene = std::move(scene);
+  return out;
+}
+
 Action registerReadout(CLI::App& app) {
   struct Opts {
     std::string cloud;
@@ -81,6 +189,7 @@ Action registerReadout(CLI::App& app) {
     double raysPerLambda = 10.0;
     bool json = false, directSbr = false;
     int directFrequencies = 129;
+    std::string capture, radarConfig, captureFormat, tiLayout;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("readout", "Simulate a radar reading a tag");
@@ -103,12 +212,17 @@ Action registerReadout(CLI::App& app) {
   slant->add_option("--cloud", o->cloud, "With --at: write the last frame's point cloud (CSV) to this file");
   slant->add_flag("--direct-sbr", o->directSbr, "Tags from a direct SBR run of the whole tag mesh (stepped-frequency response) instead of one point per CR");
   slant->add_option("--direct-frequencies", o->directFrequencies, "With --direct-sbr: SBR frequencies across the sweep (default 129)")->check(CLI::Range(2, 4096));
+  slant->add_option("--capture", o->capture, "Read a recorded IF capture (TI DCA1000 .bin or neutral .npy) instead of simulating; with --at");
+  slant->add_option("--radar-config", o->radarConfig, "The capture's configuration: TI mmWave CLI .cfg, or the neutral sidecar (default NAME.json)");
+  slant->add_option("--capture-format", o->captureFormat, "ti or neutral (default: neutral for .npy, else ti)");
+  slant->add_option("--ti-layout", o->tiLayout, "TI raw layout: xwr16xx (also xWR18xx/68xx) or xwr14xx (default: the cfg's tagforge comment, else xwr16xx)");
   slant->add_flag("--json", o->json, "Print the results as one JSON object on stdout");
   struct FskOpts {
     std::string scenario, estimator;
     int trials = 1;
     uint64_t seed = 1;
     bool noFmElimination = false, json = false;
+    std::string capture, captureFormat, radarConfig;
   };
   auto fo = std::make_shared<FskOpts>();
   CLI::App* fsk = cmd->add_subcommand("fsk", "Hawkeye HD-FMCW ranging and localization of FSK-modulated (Van Atta) tags");
@@ -117,6 +231,9 @@ Action registerReadout(CLI::App& app) {
   fsk->add_option("--seed", fo->seed, "Noise seed");
   fsk->add_option("--estimator", fo->estimator, "paper (zero-pad 128 T, peak) or refined (default: Newton-refined DTFT peak)");
   fsk->add_flag("--no-fm-elimination", fo->noFmElimination, "Trust the nominal f_m instead of detecting it (Hawkeye Fig. 20's baseline)");
+  fsk->add_option("--capture", fo->capture, "Read a recorded IF capture (EVAL-TINYRAD .mat or neutral .npy) of the scenario's one radar instead of simulating");
+  fsk->add_option("--capture-format", fo->captureFormat, "tinyrad or neutral (default: neutral for .npy, else tinyrad)");
+  fsk->add_option("--radar-config", fo->radarConfig, "Neutral capture: its sidecar (default NAME.json)");
   fsk->add_flag("--json", fo->json, "Print the results as one JSON object on stdout");
   const SubAction sar = addSarSubcommand(cmd);
   return [o, slant, fsk, fo, sar]() {
@@ -129,7 +246,14 @@ Action registerReadout(CLI::App& app) {
         else throw InputError("--estimator", "", "expected paper or refined, got \"" + fo->estimator + "\"");
       }
       if (fo->noFmElimination) sc.processing.fm_elimination = false;
-      const readout::FskRunResult res = readout::runFskScenario(sc, fo->trials, fo->seed);
+      readout::FskRunIo io;
+      int trials = fo->trials;
+      if (!fo->capture.empty()) {
+        auto cube = std::make_shared<readout::CaptureCube>(loadFskCapture(fo->capture, fo->captureFormat, fo->radarConfig, sc));
+        trials = cube->frames;
+        io.source = [cube](int trial, size_t) { return readout::fskInterrogation(*cube, trial); };
+      }
+      const readout::FskRunResult res = readout::runFskScenario(sc, trials, fo->seed, io);
       auto vecJson = [](const Eigen::VectorXd& v) -> Json {
         if (v.size() == 0) return nullptr;
         if (v.size() == 1) return v[0];
@@ -189,72 +313,59 @@ Action registerReadout(CLI::App& app) {
       if (!dir.empty() && !std::filesystem::is_directory(dir))
         throw InputError(o->output, "", "the folder for the map does not exist");
     }
-    TagInput in = loadTagInput(o->input);
-    readout::RadarParams radar = in.radar ? *in.radar : readout::radarPreset("ti-iwr1443");
-    if (!o->radar.empty()) {
-      const Json rj = loadJsonFile(o->radar);
-      ObjectReader rr(rj, o->radar, "");
-      radar = readout::parseRadar(rr);
-    }
-    readout::SlantProcessing proc;
-    proc.max_range_m = radar.maxUnaliasedRange();
-    if (!o->processing.empty()) {
-      const Json pj = loadJsonFile(o->processing);
-      ObjectReader pr(pj, o->processing, "");
-      proc = readout::parseProcessing(pr, radar);
-    }
-    if (!o->engine.empty()) {
-      if (o->engine == "rootmusic") proc.engine = readout::Engine::RootMusic;
-      else if (o->engine == "fft") proc.engine = readout::Engine::Fft;
-      else throw InputError("--engine", "", "expected rootmusic or fft, got \"" + o->engine + "\"");
-    }
-    if (proc.music.order >= radar.samples)
-      throw InputError(o->processing.empty() ? "--radar" : o->processing, "/rootmusic/order",
-                       "Root-MUSIC order must be below the radar's samples per chirp");
-    readout::Scene scene;
-    if (!o->scene.empty()) scene = readout::loadScene(o->scene);
-    readout::SceneTag first;
-    first.name = "tag";
-    first.cr = in.tag;
-    scene.tags.insert(scene.tags.begin(), first);
-    std::shared_ptr<readout::CrAmplitudeModel> mapModel;
-    if (!o->crMap.empty()) {
-      auto map = std::make_shared<em::RcsMap>(em::readRcsMap(o->crMap));
-      mapModel = readout::mapCrModel(map, o->crMap);
-    }
-    for (auto& t : scene.tags) t.model = mapModel ? mapModel : readout::sbrCrModel(t.cr, o->raysPerLambda);
-
-    readout::SlantRun run;
-    run.frames = o->frames;
-    run.seed = o->seed;
-    run.direct_sbr = o->directSbr;
-    run.direct.frequencies = o->directFrequencies;
-    run.direct.rays_per_lambda = o->raysPerLambda;
-    if (!mapMode) {
-      const auto parts = [&] {
-        std::vector<std::string> v;
-        std::string cur;
-        for (char c : o->at + ",") {
-          if (c == ',') {
-            v.push_back(cur);
-            cur.clear();
-          } else {
-            cur += c;
-          }
-        }
-        return v;
-      }();
-      if (parts.size() != 3) throw InputError("--at", "", "expected R,THETA,PHI (three values), got \"" + o->at + "\"");
-      double r, th, ph;
-      try {
-        r = parseQuantity(parts[0], Quantity::Length);
-        th = parseQuantity(parts[1], Quantity::Angle);
-        ph = parseQuantity(parts[2], Quantity::Angle);
-      } catch (const std::exception& e) {
-        throw InputError("--at", "", e.what());
+    SlantArgs sa;
+    sa.input = o->input;
+    sa.at = o->at;
+    sa.scene = o->scene;
+    sa.radar = o->radar;
+    sa.processing = o->processing;
+    sa.crMap = o->crMap;
+    sa.engine = o->engine;
+    sa.frames = o->frames;
+    sa.seed = o->seed;
+    sa.raysPerLambda = o->raysPerLambda;
+    sa.directSbr = o->directSbr;
+    sa.directFrequencies = o->directFrequencies;
+    // A recorded capture (readout/capture.h): its configuration gives the radar, its frames replace
+    // the synthesis; --at is the nominal geometry (the truth for the metrics).
+    std::shared_ptr<readout::CaptureCube> capture;
+    std::function<readout::RadarParams(const readout::RadarParams&)> fromCapture;
+    if (!o->capture.empty()) {
+      if (mapMode) throw InputError("--capture", "", "a capture is read at one position: give --at R,THETA,PHI, not a map grid");
+      if (o->directSbr) throw InputError("--capture", "", "--direct-sbr synthesizes the tag; it does not apply to a capture");
+      const std::string fmt = !o->captureFormat.empty() ? o->captureFormat
+                              : std::filesystem::path(o->capture).extension() == ".npy" ? "neutral"
+                                                                                       : "ti";
+      if (fmt == "ti") {
+        if (o->radarConfig.empty()) throw InputError("--radar-config", "", "a TI capture needs its mmWave CLI .cfg (--radar-config FILE)");
+        const readout::TiConfig cfg = readout::loadTiConfig(o->radarConfig);
+        const readout::TiLayout layout = !o->tiLayout.empty() ? readout::parseTiLayout(o->tiLayout, "--ti-layout")
+                                                              : cfg.layout.value_or(readout::TiLayout::Xwr16xx);
+        capture = std::make_shared<readout::CaptureCube>(readout::readTiCapture(o->capture, cfg, layout));
+        const std::string cfgPath = o->radarConfig;
+        fromCapture = [cfg, cfgPath](const readout::RadarParams& base) { return readout::tiRadar(cfg, base, cfgPath); };
+      } else if (fmt == "neutral") {
+        if (!o->radar.empty()) throw InputError("--radar", "", "a neutral capture's sidecar holds the radar; --radar does not apply");
+        const std::string side = o->radarConfig.empty() ? readout::sidecarPathFor(o->capture) : o->radarConfig;
+        readout::NeutralCapture nc = readout::readNeutralCapture(o->capture, side);
+        if (nc.sidecar.engine != "slant")
+          throw InputError(side, "/engine", "the capture is for the \"" + nc.sidecar.engine + "\" engine, not slant");
+        capture = std::make_shared<readout::CaptureCube>(std::move(nc.cube));
+        const readout::RadarParams r = *nc.sidecar.radar;
+        fromCapture = [r](const readout::RadarParams&) { return r; };
+      } else {
+        throw InputError("--capture-format", "", "expected ti or neutral for readout slant, got \"" + fmt + "\"");
       }
-      if (!(r > 0) || r > 1e4) throw InputError("--at", "", "R must be in (0, 10 km]");
-      if (th < 0 || th > M_PI) throw InputError("--at", "", "THETA must be in [0, 180] deg");
+      sa.frames = capture->frames;
+    }
+    SlantSetup setup = setupSlant(sa, fromCapture);
+    readout::RadarParams& radar = setup.radar;
+    readout::SlantProcessing& proc = setup.proc;
+    readout::Scene& scene = setup.scene;
+    readout::SlantRun& run = setup.run;
+    if (capture) run.frame_source = [capture](int f) { return readout::slantFrame(*capture, f); };
+    if (!mapMode) {
+      const double r = setup.r, th = setup.theta, ph = setup.phi;
       const readout::SlantReadout res = readout::readSlant(radar, scene, proc, r, th, ph, run);
       for (const auto& t : res.tags) {
         char buf[320];
@@ -284,6 +395,7 @@ Action registerReadout(CLI::App& app) {
         j["at"] = {{"range_m", r}, {"theta_deg", th * 180 / M_PI}, {"phi_deg", ph * 180 / M_PI}};
         j["engine"] = proc.engine == readout::Engine::RootMusic ? "rootmusic" : "fft";
         j["seed"] = o->seed;
+        if (capture) j["capture"] = o->capture;
         Json tags = Json::array();
         for (const auto& t : res.tags) tags.push_back(tagJson(t, res.frames));
         j["tags"] = tags;

@@ -1,5 +1,6 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_package(nanoflann REQUIRED)
 
 add_library(tagforge_readout
@@ -17,7 +18,11 @@ add_library(tagforge_readout
   fsk_process.cpp
   localize.cpp
   fsk_scenario.cpp
-  sar.cpp)
+  sar.cpp
+  capture.cpp
+  capture_ti.cpp
+  capture_tinyrad.cpp
+  capture_neutral.cpp)
 add_library(tagforge::readout ALIAS tagforge_readout)
 target_link_libraries(tagforge_readout PUBLIC tagforge::core tagforge::geometry tagforge::em Eigen3::Eigen
-  PRIVATE tagforge::warnings PkgConfig::FFTW3 nanoflann::nanoflann OpenMP::OpenMP_CXX)
+  PRIVATE tagforge::warnings PkgConfig::FFTW3 PkgConfig::MATIO nanoflann::nanoflann OpenMP::OpenMP_CXX)

@@ -185,7 +185,7 @@ FskScenario parseFskScenario(const Json& j, const std::string& file) {
 
 FskScenario loadFskScenario(const std::string& path) { return parseFskScenario(loadJsonFile(path), path); }
 
-FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed) {
+FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed, const FskRunIo& io) {
   using clock = std::chrono::steady_clock;
   FskRunResult out;
   out.trials = trials;
@@ -250,7 +250,8 @@ FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed) {
       FskSynthOptions so;
       so.seed = mixSeed(seed, uint64_t(trial), ri);
       const auto t0 = clock::now();
-      const auto iq = synthesizeInterrogation(s.radars[ri], tagsFor[ri], s.clutter, so);
+      const auto iq = io.source ? io.source(trial, ri) : synthesizeInterrogation(s.radars[ri], tagsFor[ri], s.clutter, so);
+      if (io.sink) io.sink(trial, ri, iq);
       const auto t1 = clock::now();
       est[ri] = processInterrogation(s.radars[ri], iq, nominal, s.processing);
       out.seconds += std::chrono::duration<double>(clock::now() - t1).count();

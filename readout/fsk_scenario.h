@@ -22,6 +22,7 @@
 //
 // Default initial guess: the radars' centroid moved along their mean boresight by the mean
 // measured range (selects the mirror solution in front of the radars).
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,13 @@ struct FskRunResult {
   int interrogation_samples = 0;  // per radar and channel
 };
 
-FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed);
+// Recorded IF (readout/capture.h): the interrogation of (trial, radar) comes from `source`
+// instead of the synthesis; `sink` sees every interrogation before it is processed.
+struct FskRunIo {
+  std::function<std::vector<std::vector<cd>>(int trial, size_t radar)> source;
+  std::function<void(int trial, size_t radar, const std::vector<std::vector<cd>>&)> sink;
+};
+
+FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed, const FskRunIo& io = {});
 
 }  // namespace tagforge::readout

@@ -321,8 +321,14 @@ SlantReadout readSlant(const RadarParams& radar, const Scene& scene, const Slant
     so.noise = scene.noise;
     so.atmospheric_loss_db_per_m = scene.atmospheric_loss_db_per_m;
     so.seed = mixSeed(run.seed, uint64_t(f));
-    IfCube cube = synthesize(radar, scat, pose0, so);
-    for (const auto& d : direct) addTagResponse(cube, radar, pose0, d, scene.atmospheric_loss_db_per_m, so.t0);
+    IfCube cube;
+    if (run.frame_source) {
+      cube = run.frame_source(f);
+    } else {
+      cube = synthesize(radar, scat, pose0, so);
+      for (const auto& d : direct) addTagResponse(cube, radar, pose0, d, scene.atmospheric_loss_db_per_m, so.t0);
+    }
+    if (run.frame_sink) run.frame_sink(f, cube);
     const int nbitsMax = static_cast<int>(scene.tags[0].cr.bits.size());
     FrameResult fr = processFrame(cube, radar, pose0, proc, nbitsMax);
     for (int ti = 0; ti < ntags; ++ti) {

@@ -40,6 +40,7 @@
 //   peak amplitudes, mu0 the mean noise-root amplitude (amplitude = sqrt of the root's power);
 //   BER = 0.5 erfc(sqrt(SNR / 8)); detection rate = frames with the tag decoded (cluster found
 //   within position_tolerance, bits right) / frames.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -142,6 +143,10 @@ struct SlantRun {
   double frame_period_s = 0.0;   // time between frame starts (0: frames repeat at the same pose)
   bool direct_sbr = false;       // tags from a direct SBR run of the whole tag (readout/direct.h)
   DirectOptions direct;
+  // Recorded IF (readout/capture.h): frame f's cube comes from frame_source instead of the
+  // synthesis; frame_sink sees every frame's cube before it is processed (tagforge simulate).
+  std::function<IfCube(int frame)> frame_source;
+  std::function<void(int frame, const IfCube&)> frame_sink;
 };
 
 SlantReadout readSlant(const RadarParams& radar, const Scene& scene, const SlantProcessing& proc, double r,
