@@ -70,6 +70,17 @@ tagforge_add_tests(tagforge_tests_readout
 
 
 # ---- [data] capture tests ----
+tagforge_add_tests(tagforge_tests_capture
+  LIBS tagforge::readout
+  SOURCES
+    readout/capture_test.cpp)
+
+tagforge_add_tests(tagforge_tests_capture_cli
+  LIBS tagforge::core
+  SOURCES
+    cli/capture_cli_test.cpp)
+target_compile_definitions(tagforge_tests_capture_cli PRIVATE TAGFORGE_CLI="$<TARGET_FILE:tagforge>")
+add_dependencies(tagforge_tests_capture_cli tagforge)
 
 
 # ---- [data] fabrication tests ----
