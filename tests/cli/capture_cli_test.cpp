@@ -115,7 +115,7 @@ TEST_F(CaptureCli, SlantCapturesOfTheMilliSignTagDecodeAsTheDirectRun) {
     EXPECT_EQ(fs::file_size(bin), 4u * 32 * 3 * 4 * 512 * 2 * 2) << layout;
     ASSERT_TRUE(fs::exists(cfg));
     const Json cap = runJson("readout slant " + kTag + " --at 12.6,45,0 --capture " + bin + " --radar-config " + cfg);
-    // int16 with the peak at <= 2^14 counts: quantization noise ~70 dB under the peak, far below the
+    // int16 with the peak at 2^13..2^14 counts: rounding noise > 85 dB under the peak, far below the
     // thermal noise, so the metrics move in their 5th digit.
     expectSameReadout(direct, cap, 0.01, layout);
   }
