@@ -1,6 +1,9 @@
 // tagforge readout slant DESIGN_OR_SPEC (--at R,THETA,PHI | --range LIST --theta GRID --phi GRID -o MAP.csv)
 //   [--frames 32] [--seed 1] [--engine rootmusic|fft] [--scene SCENE.json] [--radar RADAR.json]
 //   [--processing PROC.json] [--cr-map MAP.csv] [--rays-per-lambda 10] [--json]
+//   [--capture FILE [--radar-config FILE] [--capture-format ti|neutral] [--ti-layout xwr16xx|xwr14xx]]
+// tagforge readout fsk SCENARIO [--trials N] [--seed S] [--capture FILE [--capture-format tinyrad|neutral]]
+// --capture: recorded IF (docs/readout-capture.md) instead of the synthesis, same processing.
 // The slant-range readout (readout/slant.h) of a cr_array_tag spec or a design.json written by
 // `tagforge design` (its tag and radar). The CR amplitudes come from --cr-map (an RCS map of the
 // mounted CR unit, e.g. `tagforge rcs` of examples/cr_millisign.json) or, by default, from SBR of

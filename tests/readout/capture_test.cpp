@@ -14,6 +14,8 @@
 #include "core/error.h"
 #include "readout/capture.h"
 #include "readout/fsk.h"
+#include "readout/scene.h"
+#include "readout/slant.h"
 
 namespace fs = std::filesystem;
 using namespace tagforge;
@@ -386,4 +388,48 @@ TEST_F(Capture, SlantFrameUndoesTheTiSign) {
   EXPECT_EQ(c.at(0, 0, 1, 2), cf(24.0f, 48.0f));  // (6 - 12 j) conjugated, over 0.25
   const IfCube back = slantFrame(c, 0);
   for (size_t i = 0; i < f.data.size(); ++i) EXPECT_EQ(back.data[i], f.data[i]) << i;
+}
+
+// Real sampling end to end: the 11000101 tag at 8 m (inside the real IF's half band, 9.6 m for the
+// ti-iwr1443 preset) written as a real xWR14xx capture, read back through the analytic signal.
+TEST_F(Capture, RealSampledTiCaptureDecodesTheTag) {
+  geometry::CrArrayParams tag;
+  tag.bits = "11000101";
+  tag.d_x = 0.075;
+  tag.n_y = 8;
+  tag.p_y = 0.036;
+  tag.a1 = tag.a2 = 0.023;
+  tag.a3 = 0.0691;
+  Scene scene;
+  SceneTag st;
+  st.name = "tag";
+  st.cr = tag;
+  st.model = sbrCrModel(tag, 8.0);
+  scene.tags.push_back(st);
+  const RadarParams radar = radarPreset("ti-iwr1443");
+  SlantRun run;
+  run.frames = 2;
+  run.seed = 4;
+  CaptureCube sim;
+  sim.if_sign = +1;
+  run.frame_sink = [&](int, const IfCube& c) { appendSlantFrame(sim, c); };
+  const double deg = M_PI / 180.0;
+  const SlantReadout direct = readSlant(radar, scene, SlantProcessing{}, 8.0, 45 * deg, 0.0, run);
+  ASSERT_EQ(direct.tags[0].decoded, "11000101");
+  const CaptureCube counts = quantizeTi(sim, /*real=*/true);
+  writeTiCapture(path("real.bin"), path("real.cfg"), counts, tiConfigFor(radar, 2, 0.02), TiLayout::Xwr14xx);
+  const TiConfig cfg = loadTiConfig(path("real.cfg"));
+  EXPECT_FALSE(cfg.complex);
+  // 2 frames x 32 loops x 3 chirps x 512 samples x 4 lanes x 2 bytes.
+  EXPECT_EQ(fs::file_size(path("real.bin")), 2u * 32 * 3 * 512 * 4 * 2);
+  const CaptureCube back = readTiCapture(path("real.bin"), cfg, TiLayout::Xwr14xx);
+  SlantRun cap;
+  cap.frames = back.frames;
+  cap.frame_source = [&](int f) { return slantFrame(back, f); };
+  const SlantReadout r = readSlant(tiRadar(cfg, radar, "real.cfg"), scene, SlantProcessing{}, 8.0, 45 * deg, 0.0, cap);
+  EXPECT_EQ(r.tags[0].decoded, "11000101");
+  EXPECT_EQ(r.tags[0].detection_rate, 1.0);
+  EXPECT_LT(r.tags[0].range_error_m, 0.01) << "direct " << direct.tags[0].range_error_m;
+  std::printf("real capture: SNR %.2f dB (direct complex %.2f dB), range error %.3g mm\n", r.tags[0].snr_db, direct.tags[0].snr_db,
+              r.tags[0].range_error_m * 1e3);
 }
