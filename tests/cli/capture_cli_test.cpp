@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -37,6 +38,9 @@ const std::string kFsk = kExamples + "fsk_range_angle.json";
 class CaptureCli : public ::testing::Test {
  protected:
   void SetUp() override {
+    // Idle OpenMP workers sleep instead of spinning: the CPU is shared with the other tests (results
+    // do not depend on threads).
+    ::setenv("OMP_WAIT_POLICY", "passive", 0);
     std::random_device rd;
     dir_ = fs::temp_directory_path() / ("tagforge_capcli_" + std::to_string(rd()) + std::to_string(::getpid()));
     fs::create_directories(dir_);
