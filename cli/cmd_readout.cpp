@@ -292,7 +292,7 @@ Action registerReadout(CLI::App& app) {
           }
           tags.push_back(j);
         }
-        printJson({{"tags", tags},
+        Json out = {{"tags", tags},
                    {"detected", res.detected},
                    {"total", res.total},
                    {"median_error_m", numberOrNull(res.median_error_m)},
@@ -301,7 +301,9 @@ Action registerReadout(CLI::App& app) {
                    {"synthesis_seconds", res.synth_seconds},
                    {"trials", res.trials},
                    {"mode", res.mode},
-                   {"interrogation_samples", res.interrogation_samples}});
+                   {"interrogation_samples", res.interrogation_samples}};
+        if (!fo->capture.empty()) out["capture"] = fo->capture;
+        printJson(out);
       }
       return res.detected == res.total ? 0 : 1;
     }

@@ -144,6 +144,8 @@ TEST_F(CaptureCli, FskCapturesLocalizeAsTheDirectRun) {
     EXPECT_EQ(sim["detected"], 2);
     const Json cap = runJson("readout fsk " + kFsk + " --capture " + p(name));
     EXPECT_EQ(cap["detected"], direct["detected"]) << name;
+    EXPECT_EQ(cap.value("capture", ""), p(name));
+    EXPECT_EQ(cap["trials"], 1) << "one interrogation in the file";
     ASSERT_EQ(cap["tags"].size(), direct["tags"].size());
     for (size_t i = 0; i < cap["tags"].size(); ++i)
       for (size_t k = 0; k < 2; ++k)
