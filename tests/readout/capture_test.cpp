@@ -433,3 +433,25 @@ TEST_F(Capture, RealSampledTiCaptureDecodesTheTag) {
   std::printf("real capture: SNR %.2f dB (direct complex %.2f dB), range error %.3g mm\n", r.tags[0].snr_db, direct.tags[0].snr_db,
               r.tags[0].range_error_m * 1e3);
 }
+
+// frameCfg numFrames 0 (run until stopped): the frame count comes from the file size, which must
+// hold whole frames.
+TEST_F(Capture, TiFrameCountFromTheFileSize) {
+  std::string text = twoChirpCfg(false);
+  text.replace(text.find("frameCfg 0 1 1 1"), 16, "frameCfg 0 1 1 0");
+  const TiConfig cfg = parseTiConfig(text, "t.cfg");
+  EXPECT_EQ(cfg.frames, 0);
+  std::vector<int> raw;
+  for (int f = 0; f < 3; ++f)
+    for (int c = 0; c < 2; ++c)
+      for (int r : {0, 2})
+        for (int n = 0; n < 4; ++n) raw.push_back(value(c, r, n, 0) + f);
+  writeInt16(path("f.bin"), raw);
+  const CaptureCube cube = readTiCapture(path("f.bin"), cfg, TiLayout::Xwr16xx);
+  ASSERT_EQ(cube.frames, 3);
+  EXPECT_EQ(cube.at(2, 0, 3, 1), cf(float(value(1, 2, 1, 0) + 2), 0.0f));
+  raw.pop_back();
+  writeInt16(path("g.bin"), raw);
+  const std::string msg = errorOf([&] { readTiCapture(path("g.bin"), cfg, TiLayout::Xwr16xx); });
+  EXPECT_NE(msg.find("size 94 bytes is not a whole number of frames of 32 bytes"), std::string::npos) << msg;
+}
