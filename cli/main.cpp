@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   actions["readout"] = cli::registerReadout(app);
   actions["report"] = cli::registerReport(app);
   actions["simulate"] = cli::registerSimulate(app);
+  actions["fab"] = cli::registerFab(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,6 +7,8 @@ add_library(tagforge_geometry
   icosphere.cpp
   cr_array_tag.cpp
   vaa_tag.cpp
+  fab_gerber.cpp
+  fab_layout.cpp
   spec.cpp
   mesh_io.cpp)
 add_library(tagforge::geometry ALIAS tagforge_geometry)

@@ -73,6 +73,12 @@ tagforge_add_tests(tagforge_tests_readout
 
 
 # ---- [data] fabrication tests ----
+tagforge_add_tests(tagforge_tests_fab
+  LIBS tagforge::geometry tagforge::solid
+  SOURCES
+    geometry/fab_test.cpp)
+target_compile_definitions(tagforge_tests_fab PRIVATE TAGFORGE_CLI="$<TARGET_FILE:tagforge>")
+add_dependencies(tagforge_tests_fab tagforge)
 
 
 # ---- [scale] python and install tests ----

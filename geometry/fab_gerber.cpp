@@ -1,0 +1,344 @@
+// Gerber RS-274X / X2 and Excellon output for the Van Atta tag (docs/fabrication.md).
+//
+// | item                 | value                                                            |
+// |----------------------|------------------------------------------------------------------|
+// | units                | mm (%MOMM*%), Excellon METRIC                                    |
+// | Gerber coordinates   | %FSLAX46Y46*%: integers in nm, leading zeros omitted, absolute    |
+// | copper               | G36/G37 regions, one per EM-surface part (patch, line, ground)   |
+// | holes in copper      | clear polarity (%LPC*%) after the dark regions they cut          |
+// | outline              | 0.1 mm circular aperture strokes, .FileFunction Profile,NP        |
+// | X2 attributes        | .FileFunction, .FilePolarity, .SameCoordinates, .AperFunction, .N |
+// | drill                | Excellon, one tool per (diameter, plating); none for this model  |
+//
+// Files are deterministic (no creation date) so a rebuilt tag gives byte-identical Gerbers.
+#include "geometry/fab_gerber.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+#include "tagforge/version.h"
+
+namespace tagforge::geometry {
+namespace {
+
+// Nanometre integer of a length in metres (the 4.6 mm grid).
+long long nm(double metres) { return std::llround(metres * 1e9); }
+
+std::string coord(const Vec2& v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "X%lldY%lld", nm(v.x()), nm(v.y()));
+  return buf;
+}
+
+// mm with 6 decimals, for Excellon and aperture sizes.
+std::string mm6(double metres) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.6f", metres * 1e3);
+  return buf;
+}
+
+// True when point q is inside ring r (crossing number; q must not lie on r).
+bool insideRing(const Ring& r, const Vec2& q) {
+  bool in = false;
+  for (size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
+    const Vec2 &a = r[i], &b = r[j];
+    if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x())
+      in = !in;
+  }
+  return in;
+}
+
+std::string header(const std::string& title, const std::string& function) {
+  std::ostringstream os;
+  os << "G04 " << title << "*\n"
+     << "G04 written by tagforge " << kVersion << ", units mm, tag frame seen from the top*\n"
+     << "%TF.GenerationSoftware,tagforge,tagforge," << kVersion << "*%\n"
+     << "%TF.SameCoordinates,tagforge-tag-frame*%\n"
+     << "%TF.FileFunction," << function << "*%\n"
+     << "%TF.FilePolarity,Positive*%\n"
+     << "%TF.Part,Single*%\n"
+     << "%FSLAX46Y46*%\n"
+     << "%MOMM*%\n"
+     << "%LPD*%\n"
+     << "G01*\n";
+  return os.str();
+}
+
+std::string aperFunction(const std::string& region) {
+  if (region.rfind("patch/", 0) == 0) return "EtchedComponent";  // printed antenna copper
+  return "Conductor";
+}
+
+void region(std::ostringstream& os, const Ring& r) {
+  os << "G36*\n" << coord(r[0]) << "D02*\n";
+  for (size_t i = 1; i < r.size(); ++i) os << coord(r[i]) << "D01*\n";
+  os << coord(r[0]) << "D01*\nG37*\n";
+}
+
+}  // namespace
+
+double ringArea(const Ring& r) {
+  double a = 0.0;
+  for (size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) a += r[j].x() * r[i].y() - r[i].x() * r[j].y();
+  return 0.5 * a;
+}
+
+std::vector<Ring> meshOutlines(const Mesh& mesh, const std::vector<bool>& mask) {
+  TF_CHECK_EQ(mask.size(), mesh.numTriangles());
+  std::map<std::pair<uint32_t, uint32_t>, int> directed;
+  for (size_t t = 0; t < mesh.numTriangles(); ++t) {
+    if (!mask[t]) continue;
+    const double nz = mesh.triangleNormal(t).z();
+    TF_CHECK_GT(nz, 0.5);  // a board layer seen from the top
+    const Tri& tri = mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const int uses = ++directed[std::make_pair(tri[k], tri[(k + 1) % 3])];
+      TF_CHECK_EQ(uses, 1);
+    }
+  }
+  // Boundary: directed edges whose reverse no kept triangle uses. Each boundary vertex has one
+  // outgoing boundary edge (no pinch points in the tag's copper).
+  std::map<uint32_t, uint32_t> next;
+  for (const auto& [e, count] : directed) {
+    (void)count;
+    if (directed.count({e.second, e.first})) continue;
+    TF_CHECK(next.emplace(e.first, e.second).second);
+  }
+  std::vector<Ring> out;
+  std::set<uint32_t> used;
+  for (const auto& [start, unused] : next) {
+    (void)unused;
+    if (used.count(start)) continue;
+    std::vector<uint32_t> loop;
+    for (uint32_t v = start; !used.count(v); v = next.at(v)) {
+      used.insert(v);
+      loop.push_back(v);
+    }
+    TF_CHECK_GE(loop.size(), 3u);
+    // Drop collinear vertices (fan triangulation and conforming splits add them).
+    Ring ring;
+    const size_t n = loop.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Vec3 &a = mesh.vertices[loop[(i + n - 1) % n]], &b = mesh.vertices[loop[i]], &c = mesh.vertices[loop[(i + 1) % n]];
+      const Vec2 u(b.x() - a.x(), b.y() - a.y()), w(c.x() - b.x(), c.y() - b.y());
+      const double cross = u.x() * w.y() - u.y() * w.x();
+      if (std::abs(cross) <= 1e-9 * u.norm() * w.norm() && u.dot(w) > 0.0) continue;
+      ring.emplace_back(b.x(), b.y());
+    }
+    TF_CHECK_GE(ring.size(), 3u);
+    out.push_back(std::move(ring));
+  }
+  return out;
+}
+
+VaaFabrication vaaFabrication(const VaaTagParams& p) {
+  VaaFabrication fab;
+  const VaaLayout lay = vaaLayout(p);
+  fab.params = lay.params;
+  fab.board_lo = lay.board_lo;
+  fab.board_hi = lay.board_hi;
+  const Mesh mesh = makeVaaTag(p);
+  // Net of every patch: the pair (line) it belongs to.
+  std::map<std::pair<int, int>, size_t> pairOf;
+  for (size_t k = 0; k < lay.pairs.size(); ++k) {
+    pairOf[{lay.pairs[k].i0, lay.pairs[k].j0}] = k;
+    pairOf[{lay.pairs[k].i1, lay.pairs[k].j1}] = k;
+  }
+  auto netOfPair = [](size_t k) { return "VA" + std::to_string(k); };
+  auto regionOf = [&](const std::string& part) {
+    std::vector<bool> mask(mesh.numTriangles());
+    for (size_t t = 0; t < mesh.numTriangles(); ++t) mask[t] = mesh.partOf(t) == part;
+    return CopperRegion{part, "", meshOutlines(mesh, mask)};
+  };
+  auto partArea = [&](const std::string& part) {
+    double a = 0.0;
+    for (size_t t = 0; t < mesh.numTriangles(); ++t)
+      if (mesh.partOf(t) == part) a += mesh.triangleArea(t);
+    return a;
+  };
+  const VaaTagParams& q = lay.params;
+  for (int j = 0; j < q.m; ++j)
+    for (int i = 0; i < q.n; ++i) {
+      const std::string part = "patch/" + std::to_string(i) + "," + std::to_string(j);
+      CopperRegion r = regionOf(part);
+      const auto it = pairOf.find({i, j});
+      r.net = it != pairOf.end() ? netOfPair(it->second) : "";  // n*m odd: the centre patch is unpaired
+      fab.top.push_back(std::move(r));
+      fab.top_copper_area_m2 += partArea(part);
+    }
+  for (size_t k = 0; k < lay.lines.size(); ++k) {
+    const std::string part = "line/" + std::to_string(k);
+    CopperRegion r = regionOf(part);
+    r.net = netOfPair(k);
+    fab.top.push_back(std::move(r));
+    fab.top_copper_area_m2 += partArea(part);
+  }
+  CopperRegion ground = regionOf("ground");
+  ground.net = "GND";
+  fab.bottom.push_back(std::move(ground));
+  fab.bottom_copper_area_m2 = partArea("ground");
+  return fab;
+}
+
+std::string gerberCopper(const std::vector<CopperRegion>& regions, const std::string& function,
+                         const std::string& title) {
+  std::ostringstream os;
+  os << header(title, function);
+  // Nesting depth of every ring: even depth is copper (dark), odd a hole (clear). Emitting all
+  // depth-0 rings, then depth 1, ... with alternating polarity is right for any nesting.
+  struct Item {
+    size_t region, ring;
+    int depth;
+  };
+  std::vector<Item> items;
+  for (size_t a = 0; a < regions.size(); ++a)
+    for (size_t r = 0; r < regions[a].rings.size(); ++r) {
+      const Ring& ring = regions[a].rings[r];
+      // Test point just left of the first edge's midpoint: in this ring's copper, never on a
+      // boundary it shares with a touching region (a line meets its patch edge to edge).
+      const Vec2 e = ring[1] - ring[0];
+      const Vec2 probe = 0.5 * (ring[0] + ring[1]) + 1e-3 * Vec2(-e.y(), e.x());
+      int depth = 0;
+      for (size_t b = 0; b < regions.size(); ++b)
+        for (size_t s = 0; s < regions[b].rings.size(); ++s)
+          if ((a != b || r != s) && insideRing(regions[b].rings[s], probe)) ++depth;
+      // Orientation must agree with the nesting (outer rings CCW, holes CW).
+      TF_CHECK_EQ(depth % 2 == 0, ringArea(ring) > 0.0);
+      items.push_back({a, r, depth});
+    }
+  std::stable_sort(items.begin(), items.end(), [](const Item& x, const Item& y) { return x.depth < y.depth; });
+  int polarityDepth = 0;
+  std::string aperture, net;
+  for (const Item& it : items) {
+    if (it.depth != polarityDepth) {
+      os << (it.depth % 2 == 0 ? "%LPD*%\n" : "%LPC*%\n");
+      polarityDepth = it.depth;
+    }
+    const CopperRegion& reg = regions[it.region];
+    const std::string af = aperFunction(reg.name);
+    if (af != aperture) {
+      os << "%TA.AperFunction," << af << "*%\n";
+      aperture = af;
+    }
+    if (reg.net != net) {
+      os << (reg.net.empty() ? std::string("%TD.N*%\n") : "%TO.N," + reg.net + "*%\n");
+      net = reg.net;
+    }
+    os << "G04 " << reg.name << "*\n";
+    region(os, reg.rings[it.ring]);
+  }
+  os << "%TD*%\nM02*\n";
+  return os.str();
+}
+
+std::string gerberProfile(const Vec2& lo, const Vec2& hi, const std::string& title) {
+  TF_CHECK(hi.x() > lo.x() && hi.y() > lo.y());
+  std::ostringstream os;
+  os << header(title, "Profile,NP") << "%TA.AperFunction,Profile*%\n"
+     << "%ADD10C," << mm6(0.1e-3) << "*%\n"
+     << "%TD*%\n"
+     << "D10*\n"
+     << coord(lo) << "D02*\n"
+     << coord({hi.x(), lo.y()}) << "D01*\n"
+     << coord(hi) << "D01*\n"
+     << coord({lo.x(), hi.y()}) << "D01*\n"
+     << coord(lo) << "D01*\n"
+     << "M02*\n";
+  return os.str();
+}
+
+std::string excellonDrill(const std::vector<DrillHit>& hits, const std::string& title) {
+  TF_CHECK(!hits.empty());
+  // Tools by (diameter in nm, plated), in a fixed order.
+  std::map<std::pair<long long, bool>, std::vector<Vec2>> tools;
+  for (const DrillHit& h : hits) {
+    TF_CHECK_GT(h.diameter, 0.0);
+    tools[{nm(h.diameter), h.plated}].push_back(h.at);
+  }
+  std::ostringstream os;
+  os << "M48\n"
+     << "; " << title << "\n"
+     << "; written by tagforge " << kVersion << ", units mm, tag frame seen from the top\n"
+     << "; #@! TF.GenerationSoftware,tagforge,tagforge," << kVersion << "\n"
+     << "; #@! TF.SameCoordinates,tagforge-tag-frame\n"
+     << "FMAT,2\n"
+     << "METRIC\n";
+  int t = 1;
+  for (const auto& [key, pts] : tools) {
+    (void)pts;
+    os << "; #@! TA.AperFunction," << (key.second ? "Plated,PTH,ViaDrill" : "NonPlated,NPTH,OtherDrill") << "\n"
+       << "T" << t++ << "C" << mm6(static_cast<double>(key.first) * 1e-9) << "\n";
+  }
+  os << "%\nG90\nG05\n";
+  t = 1;
+  for (const auto& [key, pts] : tools) {
+    (void)key;
+    os << "T" << t++ << "\n";
+    for (const Vec2& v : pts) os << "X" << mm6(v.x()) << "Y" << mm6(v.y()) << "\n";
+  }
+  os << "M30\n";
+  return os.str();
+}
+
+std::vector<FabFile> vaaFabFiles(const VaaFabrication& fab, const std::string& stem) {
+  const VaaTagParams& p = fab.params;
+  const std::string what = "Van Atta tag " + std::to_string(p.n) + " x " + std::to_string(p.m) + ", ";
+  std::vector<FabFile> out;
+  out.push_back({stem + "-F_Cu.gtl", gerberCopper(fab.top, "Copper,L1,Top", what + "top copper: patches and lines")});
+  out.push_back(
+      {stem + "-B_Cu.gbl", gerberCopper(fab.bottom, "Copper,L2,Bot", what + "bottom copper: ground plane")});
+  out.push_back({stem + "-Edge_Cuts.gm1", gerberProfile(fab.board_lo, fab.board_hi, what + "board outline")});
+  if (!fab.drills.empty()) out.push_back({stem + ".drl", excellonDrill(fab.drills, what + "drill")});
+  return out;
+}
+
+Json vaaFabJson(const VaaFabrication& fab, const std::vector<FabFile>& files) {
+  const VaaTagParams& p = fab.params;
+  Json j;
+  j["tag"] = "vaa_tag";
+  j["units"] = "mm";
+  j["board_mm"] = {(fab.board_hi.x() - fab.board_lo.x()) * 1e3, (fab.board_hi.y() - fab.board_lo.y()) * 1e3};
+  j["board_origin_mm"] = {fab.board_lo.x() * 1e3, fab.board_lo.y() * 1e3};
+  j["stackup"] = {{"layers", 2},
+                  {"substrate", p.substrate_material},
+                  {"substrate_thickness_mm", p.substrate_thickness * 1e3},
+                  {"permittivity", p.permittivity},
+                  {"loss_tangent", p.loss_tangent},
+                  {"copper_thickness_um", p.copper_thickness * 1e6},
+                  {"copper_weight_oz", p.copper_thickness / 34.79e-6},
+                  {"solder_mask", "none (bare copper; the EM model has no mask)"}};
+  Json layers = Json::array();
+  for (const FabFile& f : files) {
+    Json l{{"file", f.name}};
+    if (f.name.size() > 4 && f.name.compare(f.name.size() - 4, 4, ".gtl") == 0) {
+      l["layer"] = "top copper (L1): patches, lines";
+      l["regions"] = fab.top.size();
+      l["copper_area_mm2"] = fab.top_copper_area_m2 * 1e6;
+    } else if (f.name.size() > 4 && f.name.compare(f.name.size() - 4, 4, ".gbl") == 0) {
+      l["layer"] = "bottom copper (L2): ground plane";
+      l["regions"] = fab.bottom.size();
+      l["copper_area_mm2"] = fab.bottom_copper_area_m2 * 1e6;
+    } else if (f.name.size() > 4 && f.name.compare(f.name.size() - 4, 4, ".gm1") == 0) {
+      l["layer"] = "board outline (profile)";
+    } else {
+      l["layer"] = "drill (Excellon)";
+      l["hits"] = fab.drills.size();
+    }
+    layers.push_back(l);
+  }
+  j["files"] = layers;
+  j["patches"] = p.n * p.m;
+  j["lines"] = fab.top.size() - static_cast<size_t>(p.n * p.m);
+  j["drill_hits"] = fab.drills.size();
+  if (fab.drills.empty())
+    j["drill"] = "none: the model's patches are inset-fed from top-layer microstrip and the ground is a plain plane, "
+                 "so the board has no vias or holes and no drill file is written";
+  return j;
+}
+
+}  // namespace tagforge::geometry

@@ -1,0 +1,91 @@
+#pragma once
+// PCB fabrication files for the Van Atta tag: Gerber RS-274X (with X2 attributes) for the top
+// copper (patches and lines), the bottom copper (ground plane) and the board outline, and an
+// Excellon drill file writer. Everything is taken from the EM surface (makeVaaTag), so the fab
+// house gets exactly the copper the model scattered from. Formats, layers and how to check the
+// files: docs/fabrication.md.
+//
+// Units: millimetres in every file, Gerber format 4.6 (1 nm grid), Excellon METRIC with
+// decimal points (1 nm). Frame: the tag frame (spec transforms are not applied), +x right, +y up,
+// seen from the top (patch) side.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/json_reader.h"
+#include "geometry/mesh.h"
+#include "geometry/vaa_tag.h"
+
+namespace tagforge::geometry {
+
+using Vec2 = Eigen::Vector2d;
+
+// A closed ring in the board plane (m), no repeated closing vertex. Counter-clockwise (positive
+// area) for copper, clockwise for a hole in it.
+using Ring = std::vector<Vec2>;
+
+// Boundary loops of the triangles of `mesh` whose part satisfies `keep`, projected on xy
+// (every kept triangle must face +z). Collinear vertices are dropped. One loop per boundary
+// component; orientation follows the triangles (outer rings CCW, holes CW).
+template <class Keep>
+std::vector<Ring> meshOutlines(const Mesh& mesh, Keep keep);
+std::vector<Ring> meshOutlines(const Mesh& mesh, const std::vector<bool>& triangleMask);
+
+double ringArea(const Ring& r);  // signed, m^2 (CCW positive)
+
+// One copper region of a layer and the X2 net it belongs to ("" for none).
+struct CopperRegion {
+  std::string name;  // "patch/i,j", "line/k", "ground"
+  std::string net;   // X2 .N attribute: "VA<k>" for pair k's patches and line, "GND"
+  std::vector<Ring> rings;
+};
+
+struct DrillHit {
+  Vec2 at{0, 0};      // m
+  double diameter = 0.0;  // m
+  bool plated = true;
+};
+
+struct VaaFabrication {
+  VaaTagParams params;  // completed
+  std::vector<CopperRegion> top;     // L1: patches then lines
+  std::vector<CopperRegion> bottom;  // L2: the ground plane
+  Vec2 board_lo{0, 0}, board_hi{0, 0};  // outline (m)
+  std::vector<DrillHit> drills;         // the model has no vias: empty (see docs/fabrication.md)
+  double top_copper_area_m2 = 0.0, bottom_copper_area_m2 = 0.0;  // EM surface areas of the layers
+};
+
+// Outlines of every copper part of makeVaaTag(p), grouped by layer and net.
+VaaFabrication vaaFabrication(const VaaTagParams& p);
+
+// File texts. `function` is the X2 .FileFunction value ("Copper,L1,Top"); `title` goes into
+// a G04 comment.
+std::string gerberCopper(const std::vector<CopperRegion>& regions, const std::string& function,
+                         const std::string& title);
+std::string gerberProfile(const Vec2& lo, const Vec2& hi, const std::string& title);
+// Excellon (M48 header, METRIC, one tool per diameter and plating). Throws InternalError on an
+// empty list: a drill file without holes is not written (docs/fabrication.md).
+std::string excellonDrill(const std::vector<DrillHit>& hits, const std::string& title);
+
+struct FabFile {
+  std::string name;      // file name only
+  std::string contents;
+};
+// The set a PCB fab gets: <stem>-F_Cu.gtl, <stem>-B_Cu.gbl, <stem>-Edge_Cuts.gm1 and, when the
+// model has holes, <stem>.drl. The stack-up (substrate, thickness, copper) is in fabJson.
+std::vector<FabFile> vaaFabFiles(const VaaFabrication& fab, const std::string& stem);
+// The manifest (fab.json): board size, stack-up, layers with their files, copper areas, drill
+// count and why there is no drill file.
+Json vaaFabJson(const VaaFabrication& fab, const std::vector<FabFile>& files);
+
+}  // namespace tagforge::geometry
+
+// ---- template implementation
+namespace tagforge::geometry {
+template <class Keep>
+std::vector<Ring> meshOutlines(const Mesh& mesh, Keep keep) {
+  std::vector<bool> mask(mesh.numTriangles());
+  for (size_t t = 0; t < mesh.numTriangles(); ++t) mask[t] = keep(mesh.partOf(t));
+  return meshOutlines(mesh, mask);
+}
+}  // namespace tagforge::geometry
