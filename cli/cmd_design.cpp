@@ -6,9 +6,11 @@
 //   tradeoff.json    the CR-size curve (MilliSign Fig. 5b) and the s1 trade-off (Fig. 5d)
 //   tag_rcs.csv/json RCS map of the whole tag over the required read region (SBR)
 //   cr_rcs.csv/json  RCS map of one mounted CR over the region (the n_y step's input)
+//   layout.svg/.dxf  dimensioned top view for the workshop, bom.json bill of materials (fab_layout.h)
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <variant>
 
 #include "cli/commands.h"
 #include "cli/json_out.h"
@@ -18,6 +20,7 @@
 #include "design/design.h"
 #include "em/sbr.h"
 #include "em/sweep.h"
+#include "geometry/fab_layout.h"
 #include "geometry/mesh_io.h"
 #include "geometry/solid.h"
 #include "tagforge/version.h"
@@ -71,6 +74,14 @@ Action registerDesign(CLI::App& app) {
     geometry::writeMesh(surface, (dir / "tag_surface.stl").string(), 1.0);
     geometry::writeMesh(solid.mesh, (dir / "tag_solid_mm.stl").string(), 1e-3);
     em::writeRcsMap(rcs.map, (dir / "tag_rcs.csv").string());
+    // Workshop files from the same spec and solid (in the tag frame: the design spec has no transform).
+    TF_CHECK(tagSpec.worldFromShape.isApprox(Eigen::Affine3d::Identity()));
+    const auto& crParams = std::get<geometry::CrArrayParams>(tagSpec.shape);
+    const geometry::CrArrayDrawing drawing = geometry::crArrayDrawing(crParams);
+    writeFileAtomic((dir / "layout.svg").string(), geometry::crLayoutSvg(drawing, tagSpec.fabrication));
+    writeFileAtomic((dir / "layout.dxf").string(), geometry::crLayoutDxf(drawing, tagSpec.fabrication));
+    writeFileAtomic((dir / "bom.json").string(),
+                    geometry::crBomJson(geometry::crArrayBom(crParams, tagSpec.fabrication, solid)).dump(2) + "\n");
     // The single mounted CR over the region, the map the n_y step used.
     em::RcsMap cr = d.array_size.cr_region_map;
     if (!cr.s.empty()) {

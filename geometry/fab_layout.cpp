@@ -125,7 +125,10 @@ Sheet buildSheet(const CrArrayDrawing& d, const FabricationParams& fab) {
     line(da - tick, da + tick, "DIMENSION");
     line(db - tick, db + tick, "DIMENSION");
     Vec2 mid = 0.5 * (da + db);
-    mid[o] += sign * 0.9 * th;
+    // Text anchors sit on the baseline and glyphs grow toward +y (rotated: toward -x): keep the
+    // glyphs, not the baseline, clear of the dimension line.
+    const bool glyphsTowardLine = ax == 0 ? sign < 0 : sign > 0;
+    mid[o] += sign * (glyphsTowardLine ? 1.5 : 0.8) * th;
     text(mid, label, "DIMENSION", ax == 0 ? 0.0 : 90.0);
   };
 
@@ -159,9 +162,9 @@ Sheet buildSheet(const CrArrayDrawing& d, const FabricationParams& fab) {
       "base plate " + mmText(hi.x() - lo.x()) + " x " + mmText(hi.y() - lo.y()) + " x " + mmText(p.base_thickness) +
           ", walls " + mmText(fab.wall_thickness) + ", " + fab.material};
   const double x0 = lo.x() - gap - 2.0 * th;
-  double y = lo.y() - gap - 3.0 * th;
+  double y = lo.y() - gap - 4.0 * th;
   for (const std::string& n : notes) {
-    s.prims.push_back({Prim::Text, "NOTES", {{x0, y}}, th, 0.0, n, "text-anchor=\"start\""});
+    s.prims.push_back({Prim::Text, "NOTES", {{x0, y}}, th, 0.0, n, ""});
     y -= 1.6 * th;
   }
   // Extent: everything plus a border; note lines are estimated at 0.6 th per character.
@@ -215,7 +218,7 @@ std::string crLayoutSvg(const CrArrayDrawing& d, const FabricationParams& fab) {
      << "}.bit-ref{fill:none;stroke:#a00;stroke-width:" << num(0.05 * s.text * 1e3)
      << "}.dimension{stroke:#555;stroke-width:" << num(0.03 * s.text * 1e3)
      << ";fill:#555}.notes{fill:#000}text{font-family:sans-serif;font-size:" << num(s.text * 1e3)
-     << "px;text-anchor:middle;stroke:none}</style>\n";
+     << "px;text-anchor:middle}.label{stroke:none;fill:#000}.bit-ref.label{fill:#a00}.dimension.label{fill:#555}.notes.label{text-anchor:start}</style>\n";
   std::string layer;
   for (const Prim& p : s.prims) {
     if (p.layer != layer) {
@@ -223,7 +226,8 @@ std::string crLayoutSvg(const CrArrayDrawing& d, const FabricationParams& fab) {
       layer = p.layer;
       os << "<g id=\"" << svgClass(layer) << "\">\n";
     }
-    const std::string cls = "class=\"" + svgClass(p.layer) + "\"";
+    // Texts also get "label" (no stroke; notes left-aligned), so the layer's stroke stays off them.
+    const std::string cls = "class=\"" + svgClass(p.layer) + (p.kind == Prim::Text ? " label" : "") + "\"";
     const std::string extra = p.attrs.empty() ? "" : " " + p.attrs;
     switch (p.kind) {
       case Prim::Polygon: {

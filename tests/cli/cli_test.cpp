@@ -331,6 +331,11 @@ TEST_F(Cli, DesignWritesTheFolderAndPrintsTheChosenParameters) {
   // The written spec builds the same tag with the mesh command.
   const RunResult m = run("info " + (out / "tag.json").string() + " --json");
   ASSERT_EQ(m.code, 0) << m.err;
+  // [data] workshop files: the layout drawings and the BOM of the chosen tag.
+  for (const char* f : {"layout.svg", "layout.dxf", "bom.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  const Json bom = Json::parse(slurp(out / "bom.json"));
+  EXPECT_EQ(bom["cr_count"].get<int>(), j["n_y"].get<int>() * static_cast<int>(std::count(bits.begin(), bits.end(), '1')));
+  EXPECT_EQ(bom["part_count"].get<int>(), 1 + 3 * bom["cr_count"].get<int>());
 }
 
 TEST_F(Cli, DesignBadRequirementsExit2WithoutOutput) {
