@@ -1,4 +1,4 @@
-// tagforge fab SPEC.json -o OUTDIR [--name STEM] [--json]
+// tagforge fab SPEC.json -o OUTDIR [--name STEM] [--no-x2] [--json]
 // Fabrication files of a tag spec (docs/fabrication.md), in the tag frame, millimetres:
 //   vaa_tag:       STEM-F_Cu.gtl, STEM-B_Cu.gbl, STEM-Edge_Cuts.gm1 (Gerber X2), fab.json
 //                  (stack-up, layers, copper areas; no drill file: the model has no holes)
@@ -25,7 +25,7 @@ using namespace tagforge::geometry;
 Action registerFab(CLI::App& app) {
   struct Opts {
     std::string spec, outdir, name;
-    bool json = false;
+    bool json = false, noX2 = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand(
@@ -34,6 +34,8 @@ Action registerFab(CLI::App& app) {
   cmd->add_option("-o,--output", o->outdir, "Output folder (created; files in it are replaced atomically)")
       ->required();
   cmd->add_option("--name", o->name, "File name stem (default: the spec's file name without .json)");
+  cmd->add_flag("--no-x2", o->noX2,
+                "Gerber attributes as G04 #@! comments instead of X2 commands (for readers without X2, e.g. gerbv 2.9)");
   cmd->add_flag("--json", o->json, "Print the summary as one JSON object on stdout");
   return [o]() {
     namespace fs = std::filesystem;
@@ -50,7 +52,7 @@ Action registerFab(CLI::App& app) {
     std::string text;
     if (const auto* vaa = std::get_if<VaaTagParams>(&spec.shape)) {
       const VaaFabrication fab = vaaFabrication(*vaa);
-      files = vaaFabFiles(fab, stem);
+      files = vaaFabFiles(fab, stem, !o->noX2);
       const Json manifest = vaaFabJson(fab, files);
       files.push_back({"fab.json", manifest.dump(2) + "\n"});
       summary["board_mm"] = manifest["board_mm"];

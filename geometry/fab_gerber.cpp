@@ -8,6 +8,7 @@
 // | holes in copper      | clear polarity (%LPC*%) after the dark regions they cut          |
 // | outline              | 0.1 mm circular aperture strokes, .FileFunction Profile,NP        |
 // | X2 attributes        | .FileFunction, .FilePolarity, .SameCoordinates, .AperFunction, .N |
+// |                      | (or as G04 #@! comments: x2 = false, `tagforge fab --no-x2`)      |
 // | drill                | Excellon, one tool per (diameter, plating); none for this model  |
 //
 // Files are deterministic (no creation date) so a rebuilt tag gives byte-identical Gerbers.
@@ -53,16 +54,17 @@ bool insideRing(const Ring& r, const Vec2& q) {
   return in;
 }
 
-std::string header(const std::string& title, const std::string& function) {
+// An X2 attribute command: extended (%TF...*%) or, for readers without X2, the standard
+// comment form (G04 #@! TF...*) that X2 readers still take as the attribute.
+std::string attr(const std::string& body, bool x2) { return x2 ? "%" + body + "*%\n" : "G04 #@! " + body + "*\n"; }
+
+std::string header(const std::string& title, const std::string& function, bool x2) {
   std::ostringstream os;
   os << "G04 " << title << "*\n"
      << "G04 written by tagforge " << kVersion << ", units mm, tag frame seen from the top*\n"
-     << "%TF.GenerationSoftware,tagforge,tagforge," << kVersion << "*%\n"
-     << "%TF.SameCoordinates,tagforge-tag-frame*%\n"
-     << "%TF.FileFunction," << function << "*%\n"
-     << "%TF.FilePolarity,Positive*%\n"
-     << "%TF.Part,Single*%\n"
-     << "%FSLAX46Y46*%\n"
+     << attr("TF.GenerationSoftware,tagforge,tagforge," + std::string(kVersion), x2)
+     << attr("TF.SameCoordinates,tagforge-tag-frame", x2) << attr("TF.FileFunction," + function, x2)
+     << attr("TF.FilePolarity,Positive", x2) << attr("TF.Part,Single", x2) << "%FSLAX46Y46*%\n"
      << "%MOMM*%\n"
      << "%LPD*%\n"
      << "G01*\n";
@@ -186,9 +188,12 @@ VaaFabrication vaaFabrication(const VaaTagParams& p) {
 }
 
 std::string gerberCopper(const std::vector<CopperRegion>& regions, const std::string& function,
-                         const std::string& title) {
+                         const std::string& title, bool x2) {
   std::ostringstream os;
-  os << header(title, function);
+  os << header(title, function, x2);
+  // Regions use no aperture; one is defined anyway because some readers (gerbv 2.9) only take
+  // a file for RS-274X when it has an %ADD.
+  os << "%ADD10C," << mm6(0.1e-3) << "*%\nD10*\n";
   // Nesting depth of every ring: even depth is copper (dark), odd a hole (clear). Emitting all
   // depth-0 rings, then depth 1, ... with alternating polarity is right for any nesting.
   struct Item {
@@ -222,26 +227,26 @@ std::string gerberCopper(const std::vector<CopperRegion>& regions, const std::st
     const CopperRegion& reg = regions[it.region];
     const std::string af = aperFunction(reg.name);
     if (af != aperture) {
-      os << "%TA.AperFunction," << af << "*%\n";
+      os << attr("TA.AperFunction," + af, x2);
       aperture = af;
     }
     if (reg.net != net) {
-      os << (reg.net.empty() ? std::string("%TD.N*%\n") : "%TO.N," + reg.net + "*%\n");
+      os << attr(reg.net.empty() ? std::string("TD.N") : "TO.N," + reg.net, x2);
       net = reg.net;
     }
     os << "G04 " << reg.name << "*\n";
     region(os, reg.rings[it.ring]);
   }
-  os << "%TD*%\nM02*\n";
+  os << attr("TD", x2) << "M02*\n";
   return os.str();
 }
 
-std::string gerberProfile(const Vec2& lo, const Vec2& hi, const std::string& title) {
+std::string gerberProfile(const Vec2& lo, const Vec2& hi, const std::string& title, bool x2) {
   TF_CHECK(hi.x() > lo.x() && hi.y() > lo.y());
   std::ostringstream os;
-  os << header(title, "Profile,NP") << "%TA.AperFunction,Profile*%\n"
-     << "%ADD10C," << mm6(0.1e-3) << "*%\n"
-     << "%TD*%\n"
+  os << header(title, "Profile,NP", x2) << attr("TA.AperFunction,Profile", x2) << "%ADD10C," << mm6(0.1e-3)
+     << "*%\n"
+     << attr("TD", x2)
      << "D10*\n"
      << coord(lo) << "D02*\n"
      << coord({hi.x(), lo.y()}) << "D01*\n"
@@ -285,14 +290,14 @@ std::string excellonDrill(const std::vector<DrillHit>& hits, const std::string& 
   return os.str();
 }
 
-std::vector<FabFile> vaaFabFiles(const VaaFabrication& fab, const std::string& stem) {
+std::vector<FabFile> vaaFabFiles(const VaaFabrication& fab, const std::string& stem, bool x2) {
   const VaaTagParams& p = fab.params;
   const std::string what = "Van Atta tag " + std::to_string(p.n) + " x " + std::to_string(p.m) + ", ";
   std::vector<FabFile> out;
-  out.push_back({stem + "-F_Cu.gtl", gerberCopper(fab.top, "Copper,L1,Top", what + "top copper: patches and lines")});
+  out.push_back({stem + "-F_Cu.gtl", gerberCopper(fab.top, "Copper,L1,Top", what + "top copper: patches and lines", x2)});
   out.push_back(
-      {stem + "-B_Cu.gbl", gerberCopper(fab.bottom, "Copper,L2,Bot", what + "bottom copper: ground plane")});
-  out.push_back({stem + "-Edge_Cuts.gm1", gerberProfile(fab.board_lo, fab.board_hi, what + "board outline")});
+      {stem + "-B_Cu.gbl", gerberCopper(fab.bottom, "Copper,L2,Bot", what + "bottom copper: ground plane", x2)});
+  out.push_back({stem + "-Edge_Cuts.gm1", gerberProfile(fab.board_lo, fab.board_hi, what + "board outline", x2)});
   if (!fab.drills.empty()) out.push_back({stem + ".drl", excellonDrill(fab.drills, what + "drill")});
   return out;
 }

@@ -59,10 +59,11 @@ struct VaaFabrication {
 VaaFabrication vaaFabrication(const VaaTagParams& p);
 
 // File texts. `function` is the X2 .FileFunction value ("Copper,L1,Top"); `title` goes into
-// a G04 comment.
+// a G04 comment. x2: attributes as X2 extended commands (%TF...*%); false: as the standard
+// comment form G04 #@! TF...* for readers that reject X2 (gerbv 2.9). Geometry is identical.
 std::string gerberCopper(const std::vector<CopperRegion>& regions, const std::string& function,
-                         const std::string& title);
-std::string gerberProfile(const Vec2& lo, const Vec2& hi, const std::string& title);
+                         const std::string& title, bool x2 = true);
+std::string gerberProfile(const Vec2& lo, const Vec2& hi, const std::string& title, bool x2 = true);
 // Excellon (M48 header, METRIC, one tool per diameter and plating). Throws InternalError on an
 // empty list: a drill file without holes is not written (docs/fabrication.md).
 std::string excellonDrill(const std::vector<DrillHit>& hits, const std::string& title);
@@ -73,7 +74,7 @@ struct FabFile {
 };
 // The set a PCB fab gets: <stem>-F_Cu.gtl, <stem>-B_Cu.gbl, <stem>-Edge_Cuts.gm1 and, when the
 // model has holes, <stem>.drl. The stack-up (substrate, thickness, copper) is in fabJson.
-std::vector<FabFile> vaaFabFiles(const VaaFabrication& fab, const std::string& stem);
+std::vector<FabFile> vaaFabFiles(const VaaFabrication& fab, const std::string& stem, bool x2 = true);
 // The manifest (fab.json): board size, stack-up, layers with their files, copper areas, drill
 // count and why there is no drill file.
 Json vaaFabJson(const VaaFabrication& fab, const std::vector<FabFile>& files);

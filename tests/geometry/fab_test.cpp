@@ -106,7 +106,12 @@ Gerber parseGerber(const std::string& text) {
     EXPECT_NE(end, std::string::npos);
     const std::string w = text.substr(i, end - i);
     i = end + 1;
-    if (w.rfind("G04", 0) == 0) {
+    if (w.rfind("G04 #@! ", 0) == 0) {  // an attribute in comment form
+      const std::string cmd = w.substr(8);
+      g.attributes.insert(cmd);
+      if (cmd.rfind("TO.N,", 0) == 0) net = cmd.substr(5);
+      if (cmd == "TD.N" || cmd == "TD") net.clear();
+    } else if (w.rfind("G04", 0) == 0) {
       comment = w.size() > 4 ? w.substr(4) : "";
     } else if (w == "G01") {
     } else if (w == "G36") {
@@ -261,6 +266,22 @@ TEST(FabGerber, GroundAndOutlineAreTheBoard) {
   // The model has no holes: no drill file.
   EXPECT_TRUE(fab.drills.empty());
   EXPECT_EQ(files.size(), 3u);
+}
+
+TEST(FabGerber, CommentAttributesGiveTheSameFile) {
+  const VaaFabrication fab = vaaFabrication(hawkeye());
+  const std::string x2 = fileEndingWith(vaaFabFiles(fab, "t", true), ".gtl").contents;
+  const std::string old = fileEndingWith(vaaFabFiles(fab, "t", false), ".gtl").contents;
+  EXPECT_EQ(old.find("%T"), std::string::npos);
+  EXPECT_NE(old.find("G04 #@! TF.FileFunction,Copper,L1,Top*"), std::string::npos);
+  const Gerber a = parseGerber(x2), b = parseGerber(old);
+  EXPECT_EQ(a.attributes, b.attributes);
+  ASSERT_EQ(a.regions.size(), b.regions.size());
+  for (size_t i = 0; i < a.regions.size(); ++i) {
+    EXPECT_EQ(a.regions[i].name, b.regions[i].name);
+    EXPECT_EQ(a.regions[i].net, b.regions[i].net);
+    EXPECT_EQ(a.regions[i].pts, b.regions[i].pts);
+  }
 }
 
 TEST(FabGerber, SmallTagsAndOddArraysGiveValidFiles) {
