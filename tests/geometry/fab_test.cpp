@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/units.h"
 #include "geometry/fab_gerber.h"
 #include "geometry/fab_layout.h"
 #include "geometry/solid.h"
@@ -523,6 +524,26 @@ std::vector<DxfPolyline> dxfPolylines(const std::string& dxf, std::map<std::stri
     }
   }
   return out;
+}
+
+TEST(FabLayout, TiltedCrFootprintsFollowTheTilt) {
+  // Tilt t rotates about y, raising a3: a3's tip projects to (a3 cos t, 0), a1's and a2's to
+  // (-a sin t / sqrt2, +-a / sqrt2); the corner falls inside that triangle.
+  const Json j = Json::parse(R"({"bits": "11", "d_x": "30 mm", "cr": {"a1": "20 mm", "a3": "20 mm", "tilt": "20 deg"}})");
+  ObjectReader r(j, "spec.json", "");
+  const CrArrayParams p = parseCrArray(r);
+  const double s = std::sqrt(0.5), t = 20.0 * kPi / 180.0, a = 20e-3;
+  const std::vector<SvgPolygon> polys = svgPolygons(crLayoutSvg(crArrayDrawing(p), FabricationParams{}));
+  int crs = 0;
+  for (const SvgPolygon& poly : polys) {
+    if (poly.cls != "cr-footprint") continue;
+    ++crs;
+    const double x = -poly.bit * p.d_x;
+    expectSameVertices(poly.pts, {{x - s * a * std::sin(t), s * a}, {x - s * a * std::sin(t), -s * a},
+                                  {x + a * std::cos(t), 0.0}},
+                       "tilted bit " + std::to_string(poly.bit));
+  }
+  EXPECT_EQ(crs, 2);
 }
 
 TEST(FabLayout, DxfHasEveryFootprintAtItsPosition) {
