@@ -286,8 +286,11 @@ TEST(FabGerber, CommentAttributesGiveTheSameFile) {
 }
 
 TEST(FabGerber, SmallTagsAndOddArraysGiveValidFiles) {
-  // 2 x 2 (one row pair) and 3 x 2 with cos2 insets: area and patch count still match.
-  for (const char* text : {R"({"n": 2, "m": 2})", R"({"n": 3, "m": 2, "patch": {"inset_rule": "cos2"}})"}) {
+  // 2 x 2 (one row pair), 3 x 2 with cos2 insets, 1 x 2 edge-fed (no notch), 6 x 6 with
+  // meanders: area and region count still match.
+  for (const char* text : {R"({"n": 2, "m": 2})", R"({"n": 3, "m": 2, "patch": {"inset_rule": "cos2"}})",
+                           R"({"n": 1, "m": 2, "patch": {"inset_depth": 0}})",
+                           R"({"n": 6, "m": 6, "max_spread_lambda_g": 1000})"}) {
     const Json j = Json::parse(text);
     ObjectReader r(j, "spec.json", "");
     const VaaTagParams p = parseVaaTag(r);
