@@ -26,6 +26,10 @@ find_package(CGAL REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 REQUIRED)
+# [scale] MPI: optional; without it (or with the option off) every run is one rank (core/mpi.h).
+if(TAGFORGE_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
 
 # Warnings live in one INTERFACE target that every tagforge target links privately.
 add_library(tagforge_warnings INTERFACE)

@@ -1,6 +1,9 @@
 // tagforge rcs INPUT --freq 79GHz[,...] --theta 0:90:1 --phi 0 [--pol VV,HH,VH,HV] [--method sbr|po]
 //   [--rays-per-lambda 10] [--max-bounces 10] [--bistatic-theta T --bistatic-phi P] [--units mm]
-//   -o map.csv [--json]
+//   -o map.csv [--checkpoint-chunk N] [--json]
+// Streams through a checkpoint map.csv.ckpt (em/sweep.h sweepToFile): killed and rerun with the
+// same arguments it resumes; under `mpirun -np N` (or `srun`) the directions are split across
+// the ranks and rank 0 writes the same files a single process writes (docs/scale.md).
 #include <unistd.h>
 
 #include <cmath>
@@ -11,7 +14,9 @@
 #include "cli/commands.h"
 #include "cli/input.h"
 #include "cli/json_out.h"
+#include "core/checkpoint.h"
 #include "core/log.h"
+#include "core/mpi.h"
 #include "core/sha256.h"
 #include "em/po_solver.h"
 #include "em/sbr.h"
@@ -40,6 +45,7 @@ Action registerRcs(CLI::App& app) {
     double raysPerLambda = 10.0;
     int maxBounces = 10;
     int modulatorState = 0;
+    size_t checkpointChunk = 0;
     bool noStructural = false;
     bool json = false;
   };
@@ -64,8 +70,11 @@ Action registerRcs(CLI::App& app) {
   cmd->add_option("--bistatic-theta", o->bistaticTheta, "Receiver theta in degrees (bistatic)");
   cmd->add_option("--bistatic-phi", o->bistaticPhi, "Receiver phi in degrees (bistatic)");
   CLI::Option* unitsOpt = cmd->add_option("--units", o->units, "Length unit of an input mesh file: mm, cm, m, in (default m)");
+  cmd->add_option("--checkpoint-chunk", o->checkpointChunk,
+                  "Directions per checkpoint chunk (default 0: automatic, about 2 s of work)");
   cmd->add_flag("--json", o->json, "Print the samples and a summary as one JSON object on stdout");
   return [o, unitsOpt]() {
+    const mpi::Session mpiSession;  // `mpirun -np N tagforge rcs ...` splits the directions
     const auto freqs = listFlag("--freq", o->freq, Quantity::Frequency);
     for (double f : freqs)
       if (!(f > 0)) throw InputError("--freq", "", "frequencies must be > 0");
@@ -103,6 +112,11 @@ Action registerRcs(CLI::App& app) {
         if (fs::exists(out) && fs::equivalent(out, o->input, ec))
           throw InputError(o->output, "", "the map (or its sidecar " + sidecarPath(o->output) + ") would overwrite the input " + o->input);
     }
+    {
+      const std::filesystem::path dir = std::filesystem::path(o->output).parent_path();
+      if (!dir.empty() && !std::filesystem::is_directory(dir))
+        throw InputError(o->output, "", "the folder for the map does not exist");
+    }
     const double scale = unitsFlag("--units", defaultUnitsFor(o->input, o->units, unitsOpt->count() > 0));
     Input in = loadInput(o->input, scale);
     const double fmax = *std::max_element(freqs.begin(), freqs.end());
@@ -133,8 +147,7 @@ Action registerRcs(CLI::App& app) {
                    std::string(width - filled, ' ').c_str(), done, total);
       if (done == total) std::fprintf(stderr, "\n");
     };
-    SweepResult r = runSweep(*solver, spec, progress);
-    RcsMapMeta& m = r.map.meta;
+    RcsMapMeta m;
     m.tool_version = kVersion;
     m.input = o->input;
     m.input_sha256 = sha256FileHex(o->input);
@@ -142,27 +155,46 @@ Action registerRcs(CLI::App& app) {
     m.rays_per_lambda = rays ? o->raysPerLambda : 0.0;
     m.max_bounces = rays ? o->maxBounces : 1;
     if (method == "vaa") m.extra["modulator_state"] = o->modulatorState;
-    m.extra.update(Json{{"rays", r.stats.rays}, {"ray_bounces", r.stats.ray_bounces}, {"occlusion_rays", r.stats.occlusion_rays},
-               {"triangles", in.surface.numTriangles()}, {"directions", r.directions}});
-    writeRcsMap(r.map, o->output);
-    log::info("rcs: " + std::to_string(r.directions) + " directions, " + std::to_string(r.stats.rays) +
-              (method == "po" ? " facets integrated" : " rays traced") + ", " + std::to_string(r.seconds) +
-              " s -> " + o->output);
+    m.extra["triangles"] = in.surface.numTriangles();
+    // What the results depend on (the grid is added by sweepToFile): a checkpoint of other
+    // arguments or another input is not reused.
+    Json key = {{"tool_version", kVersion}, {"input_sha256", m.input_sha256}, {"scale", scale},
+                {"method", method}, {"rays_per_lambda", o->raysPerLambda}, {"max_bounces", o->maxBounces},
+                {"modulator_state", o->modulatorState}, {"no_structural", o->noStructural},
+                {"sidecar_extra", m.extra}};
+    FileSweepOptions fo;
+    fo.csv_path = o->output;
+    fo.fingerprint = sha256Hex(key.dump());
+    fo.chunk = o->checkpointChunk;
+    const FileSweepResult r = sweepToFile(*solver, spec, m, fo, progress);
+    if (!mpi::isRoot()) return 0;
+    if (r.restarted) log::warn("rcs: the checkpoint did not match these arguments; all directions recomputed");
+    if (r.reused > 0)
+      log::info("rcs: resumed from " + checkpointPath(o->output) + ": " + std::to_string(r.reused) + " of " +
+                std::to_string(r.directions) + " directions reused, " + std::to_string(r.computed) + " computed");
+    log::info("rcs: " + std::to_string(r.directions) + " directions" +
+              (mpi::size() > 1 ? " on " + std::to_string(mpi::size()) + " MPI ranks" : std::string()) + ", " +
+              std::to_string(r.stats.rays) + (method == "po" ? " facets integrated" : " rays traced") + ", " +
+              std::to_string(r.seconds) + " s -> " + o->output);
     if (o->json) {
+      // The samples come back from the file just written (the sweep itself never holds the map).
+      const RcsMap map = readRcsMap(o->output);
+      const RcsMapMeta& mm = map.meta;
       Json samples = Json::array();
-      for (size_t fi = 0; fi < m.frequencies_hz.size(); ++fi)
-        for (size_t ti = 0; ti < m.theta_deg.size(); ++ti)
-          for (size_t pi = 0; pi < m.phi_deg.size(); ++pi)
-            for (size_t k = 0; k < m.pols.size(); ++k) {
-              const Complex s = r.map.at(fi, ti, pi, k);
+      for (size_t fi = 0; fi < mm.frequencies_hz.size(); ++fi)
+        for (size_t ti = 0; ti < mm.theta_deg.size(); ++ti)
+          for (size_t pi = 0; pi < mm.phi_deg.size(); ++pi)
+            for (size_t k = 0; k < mm.pols.size(); ++k) {
+              const Complex s = map.at(fi, ti, pi, k);
               const double sig = std::norm(s);
-              samples.push_back({{"freq_hz", m.frequencies_hz[fi]}, {"theta_deg", m.theta_deg[ti]},
-                                 {"phi_deg", m.phi_deg[pi]}, {"pol", polName(m.pols[k])}, {"rcs_m2", sig},
+              samples.push_back({{"freq_hz", mm.frequencies_hz[fi]}, {"theta_deg", mm.theta_deg[ti]},
+                                 {"phi_deg", mm.phi_deg[pi]}, {"pol", polName(mm.pols[k])}, {"rcs_m2", sig},
                                  {"rcs_dbsm", sig > 0 ? std::max(10 * std::log10(sig), -300.0) : -300.0}, {"s_re", s.real()},
                                  {"s_im", s.imag()}});
             }
-      printJson({{"samples", samples}, {"directions", r.directions}, {"rays", r.stats.rays},
-                 {"seconds", r.seconds}, {"method", m.method}, {"output", o->output}});
+      printJson({{"samples", samples}, {"directions", r.directions}, {"directions_computed", r.computed},
+                 {"directions_reused", r.reused}, {"mpi_ranks", mpi::size()}, {"rays", r.stats.rays},
+                 {"seconds", r.seconds}, {"method", mm.method}, {"output", o->output}});
     }
     return 0;
   };

@@ -19,8 +19,11 @@
 #include "cli/commands.h"
 #include "cli/json_out.h"
 #include "core/atomic_file.h"
+#include "core/checkpoint.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "core/mpi.h"
+#include "core/sha256.h"
 #include "core/units.h"
 #include "design/rules.h"
 #include "em/rcs_map.h"
@@ -28,6 +31,7 @@
 #include "readout/fsk_scenario.h"
 #include "readout/readability.h"
 #include "readout/slant.h"
+#include "tagforge/version.h"
 
 namespace tagforge::cli {
 
@@ -81,6 +85,7 @@ Action registerReadout(CLI::App& app) {
     double raysPerLambda = 10.0;
     bool json = false, directSbr = false;
     int directFrequencies = 129;
+    size_t checkpointChunk = 0;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("readout", "Simulate a radar reading a tag");
@@ -104,6 +109,8 @@ Action registerReadout(CLI::App& app) {
   slant->add_flag("--direct-sbr", o->directSbr, "Tags from a direct SBR run of the whole tag mesh (stepped-frequency response) instead of one point per CR");
   slant->add_option("--direct-frequencies", o->directFrequencies, "With --direct-sbr: SBR frequencies across the sweep (default 129)")->check(CLI::Range(2, 4096));
   slant->add_flag("--json", o->json, "Print the results as one JSON object on stdout");
+  slant->add_option("--checkpoint-chunk", o->checkpointChunk,
+                    "Map: grid points per checkpoint chunk (default 0: automatic, about 2 s of work)");
   struct FskOpts {
     std::string scenario, estimator;
     int trials = 1;
@@ -299,7 +306,11 @@ Action registerReadout(CLI::App& app) {
     } catch (const std::exception& e) {
       throw InputError("--range/--theta/--phi", "", e.what());
     }
-    const bool tty = ::isatty(2) && log::level() <= log::Level::Info;
+    // The readability map runs in chunks of grid points through a checkpoint beside the output
+    // (OUT.ckpt, core/checkpoint.h), split across MPI ranks under mpirun/srun; rank 0 writes the
+    // file, which equals the single-process, uninterrupted one byte for byte (docs/scale.md).
+    const mpi::Session mpiSession;
+    const bool tty = ::isatty(2) && log::level() <= log::Level::Info && mpi::isRoot();
     auto progress = [tty](size_t done, size_t total) {
       if (!tty) return;
       const int width = 40, filled = static_cast<int>(width * done / std::max<size_t>(total, 1));
@@ -307,23 +318,78 @@ Action registerReadout(CLI::App& app) {
                    std::string(size_t(width - filled), ' ').c_str(), done, total);
       if (done == total) std::fprintf(stderr, "\n");
     };
-    const auto rows = readout::readabilityMap(radar, scene, proc, grid, run, progress);
-    writeFileAtomic(o->output, readout::readabilityCsv(rows));
-    size_t readable = 0;
-    for (const auto& r : rows) readable += r.tags.front().detection_rate >= 0.9 ? 1 : 0;
-    log::info("readout slant map: " + std::to_string(rows.size()) + " positions, " + std::to_string(readable) +
-              " with detection rate >= 0.9; wrote " + o->output);
-    if (o->json) {
-      Json arr = Json::array();
-      for (const auto& r : rows) {
+    const size_t total = grid.ranges_m.size() * grid.thetas.size() * grid.phis.size();
+    // What the map depends on: every option and the bytes of every input file.
+    auto fileHash = [](const std::string& path) { return path.empty() ? std::string() : sha256FileHex(path); };
+    const Json key = {{"tool_version", kVersion}, {"input", fileHash(o->input)}, {"scene", fileHash(o->scene)},
+                      {"radar", fileHash(o->radar)}, {"processing", fileHash(o->processing)},
+                      {"cr_map", fileHash(o->crMap)},
+                      {"cr_map_sidecar", o->crMap.empty() ? std::string() : fileHash(em::sidecarPath(o->crMap))},
+                      {"engine", o->engine}, {"frames", o->frames}, {"seed", o->seed},
+                      {"rays_per_lambda", o->raysPerLambda}, {"direct_sbr", o->directSbr},
+                      {"direct_frequencies", o->directFrequencies}, {"ranges_m", grid.ranges_m},
+                      {"thetas", grid.thetas}, {"phis", grid.phis}};
+    ChunkedRunSpec spec;
+    spec.checkpoint_path = checkpointPath(o->output);
+    spec.kind = "readability-map";
+    spec.fingerprint = sha256Hex(key.dump());
+    spec.total = total;
+    spec.chunk = o->checkpointChunk;
+    // Payload per grid point: u64 length, its CSV rows, then its --json row.
+    auto compute = [&](const std::vector<size_t>& points) {
+      const auto results = readout::readabilityPoints(radar, scene, proc, grid, run, points);
+      std::vector<std::string> out(points.size());
+      for (size_t k = 0; k < points.size(); ++k) {
+        const readout::SlantReadout& r = results[k];
+        const std::string rows = readout::readabilityRows(r);
         Json j = tagJson(r.tags.front(), r.frames);
         j["range_m"] = r.r;
         j["theta_deg"] = r.theta * 180 / M_PI;
         j["phi_deg"] = r.phi * 180 / M_PI;
-        arr.push_back(j);
+        appendU64(out[k], rows.size());
+        out[k] += rows;
+        out[k] += j.dump();
       }
-      printJson({{"map", o->output}, {"positions", rows.size()}, {"readable_positions", readable}, {"rows", arr}});
+      return out;
+    };
+    const ChunkedRunResult cr = runChunked(spec, compute, progress);
+    if (!mpi::isRoot()) return 0;
+    if (cr.reused > 0)
+      log::info("readout slant map: resumed from " + spec.checkpoint_path + ": " + std::to_string(cr.reused) + " of " +
+                std::to_string(total) + " positions reused, " + std::to_string(cr.computed) + " computed");
+    size_t readable = 0;
+    Json arr = Json::array();
+    {
+      AtomicFile file(o->output);
+      std::FILE* f = std::fopen(file.tempPath().c_str(), "wb");
+      if (!f) throw InputError(o->output, "", "cannot write the map: cannot create " + file.tempPath());
+      bool okWrite = std::fputs((std::string(readout::kReadabilityHeader) + "\n").c_str(), f) >= 0;
+      CheckpointReader reader(spec.checkpoint_path, total);
+      for (size_t u = 0; u < total; ++u) {
+        const std::string& p = reader.next();
+        size_t pos = 0;
+        const size_t len = static_cast<size_t>(readU64(p, pos));
+        okWrite = okWrite && std::fwrite(p.data() + pos, 1, len, f) == len;
+        const Json j = Json::parse(p.substr(pos + len));
+        readable += j["detection_rate"].get<double>() >= 0.9 ? 1 : 0;
+        if (o->json) arr.push_back(j);
+      }
+      okWrite = std::fclose(f) == 0 && okWrite;
+      if (!okWrite) throw InputError(o->output, "", "cannot write the map to " + file.tempPath());
+      try {
+        file.commit();
+      } catch (const std::runtime_error& e) {
+        throw InputError(o->output, "", e.what());
+      }
     }
+    std::error_code ec;
+    std::filesystem::remove(spec.checkpoint_path, ec);
+    log::info("readout slant map: " + std::to_string(total) + " positions, " + std::to_string(readable) +
+              " with detection rate >= 0.9; wrote " + o->output);
+    if (o->json)
+      printJson({{"map", o->output}, {"positions", total}, {"readable_positions", readable},
+                 {"positions_computed", cr.computed}, {"positions_reused", cr.reused}, {"mpi_ranks", mpi::size()},
+                 {"rows", arr}});
     return 0;
   };
 }

@@ -124,8 +124,7 @@ std::string polList(const std::vector<Pol>& pols) {
   throw InternalError("writeRcsMap " + csvPath + ": " + what);
 }
 
-void validateForWrite(const RcsMap& map, const std::string& csvPath) {
-  const RcsMapMeta& m = map.meta;
+void validateMetaForWrite(const RcsMapMeta& m, const std::string& csvPath) {
   if (auto p = axisProblem(m.frequencies_hz, true); !p.empty()) badMap(csvPath, "frequencies_hz " + p);
   if (auto p = axisProblem(m.theta_deg, false); !p.empty()) badMap(csvPath, "theta_deg " + p);
   if (auto p = axisProblem(m.phi_deg, false); !p.empty()) badMap(csvPath, "phi_deg " + p);
@@ -143,6 +142,11 @@ void validateForWrite(const RcsMap& map, const std::string& csvPath) {
   if (!(std::isfinite(m.wall_time_s) && m.wall_time_s >= 0))
     badMap(csvPath, "wall_time_s " + show(m.wall_time_s) + " must be finite and >= 0");
   if (!m.extra.is_object()) badMap(csvPath, "extra must be a JSON object");
+}
+
+void validateForWrite(const RcsMap& map, const std::string& csvPath) {
+  const RcsMapMeta& m = map.meta;
+  validateMetaForWrite(m, csvPath);
   const size_t n = m.frequencies_hz.size() * m.theta_deg.size() * m.phi_deg.size() * m.pols.size();
   if (map.s.size() != n)
     badMap(csvPath, "s has " + std::to_string(map.s.size()) + " samples, the grid needs " + std::to_string(n));
@@ -151,8 +155,8 @@ void validateForWrite(const RcsMap& map, const std::string& csvPath) {
       badMap(csvPath, "sample " + std::to_string(i) + " is not finite");
 }
 
-nlohmann::ordered_json sidecarJson(const RcsMap& map, const std::string& csvSha256) {
-  const RcsMapMeta& m = map.meta;
+nlohmann::ordered_json sidecarJson(const RcsMapMeta& m, size_t samples, const std::string& csvSha256) {
+  const bool bistatic = m.theta_s_deg.has_value();
   nlohmann::ordered_json j;
   j["tool"] = "tagforge";
   j["tool_version"] = m.tool_version.empty() ? std::string(kVersion) : m.tool_version;
@@ -164,7 +168,7 @@ nlohmann::ordered_json sidecarJson(const RcsMap& map, const std::string& csvSha2
   j["frequencies_hz"] = m.frequencies_hz;
   j["theta_deg"] = m.theta_deg;
   j["phi_deg"] = m.phi_deg;
-  if (map.bistatic()) {
+  if (bistatic) {
     j["theta_s_deg"] = *m.theta_s_deg;
     j["phi_s_deg"] = *m.phi_s_deg;
   }
@@ -172,8 +176,8 @@ nlohmann::ordered_json sidecarJson(const RcsMap& map, const std::string& csvSha2
   for (Pol p : m.pols) pols.push_back(polName(p));
   j["polarizations"] = pols;
   j["wall_time_s"] = m.wall_time_s;
-  j["samples"] = map.s.size();
-  j["columns"] = columnsFor(map.bistatic());
+  j["samples"] = samples;
+  j["columns"] = columnsFor(bistatic);
   j["csv_sha256"] = csvSha256;
   j["extra"] = nlohmann::ordered_json::parse(m.extra.dump());
   return j;
@@ -459,9 +463,24 @@ std::string sidecarPath(const std::string& csvPath) {
 
 void writeRcsMap(const RcsMap& map, const std::string& csvPath) {
   validateForWrite(map, csvPath);
-  const RcsMapMeta& m = map.meta;
-  const bool bi = map.bistatic();
+  const size_t npol = map.meta.pols.size();
+  writeRcsMapStreamed(
+      map.meta,
+      [&](size_t fi, size_t dir, Complex* out) {
+        const size_t base = (fi * map.meta.theta_deg.size() * map.meta.phi_deg.size() + dir) * npol;
+        std::copy(map.s.begin() + static_cast<std::ptrdiff_t>(base),
+                  map.s.begin() + static_cast<std::ptrdiff_t>(base + npol), out);
+      },
+      csvPath);
+}
+
+void writeRcsMapStreamed(const RcsMapMeta& m, const RcsSampleSource& source, const std::string& csvPath) {
+  validateMetaForWrite(m, csvPath);
+  const bool bi = m.theta_s_deg.has_value();
   const std::string jsonPath = sidecarPath(csvPath);
+  const size_t npol = m.pols.size();
+  std::vector<Complex> samples(npol);
+  size_t total = 0;
 
   AtomicFile csv(csvPath);
   Sha256 hasher;
@@ -474,12 +493,17 @@ void writeRcsMap(const RcsMap& map, const std::string& csvPath) {
       appendNumber(ths, *m.theta_s_deg);
       appendNumber(phs, *m.phi_s_deg);
     }
-    size_t k = 0;
-    for (double f : m.frequencies_hz)
-      for (double th : m.theta_deg)
-        for (double ph : m.phi_deg)
-          for (Pol pol : m.pols) {
-            const Complex s = map.s[k++];
+    for (size_t fi = 0; fi < m.frequencies_hz.size(); ++fi)
+      for (size_t ti = 0; ti < m.theta_deg.size(); ++ti)
+        for (size_t pi = 0; pi < m.phi_deg.size(); ++pi) {
+          source(fi, ti * m.phi_deg.size() + pi, samples.data());
+          const double f = m.frequencies_hz[fi], th = m.theta_deg[ti], ph = m.phi_deg[pi];
+          for (size_t k = 0; k < npol; ++k) {
+            const Pol pol = m.pols[k];
+            const Complex s = samples[k];
+            if (!(std::isfinite(s.real()) && std::isfinite(s.imag())))
+              badMap(csvPath, "sample " + std::to_string(total) + " is not finite");
+            ++total;
             const double sigma = std::norm(s);
             appendNumber(chunk, f);
             chunk += ',';
@@ -504,6 +528,7 @@ void writeRcsMap(const RcsMap& map, const std::string& csvPath) {
               chunk.clear();
             }
           }
+        }
     hasher.update(chunk);
     out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
     out.close();
@@ -512,7 +537,7 @@ void writeRcsMap(const RcsMap& map, const std::string& csvPath) {
 
   AtomicFile json(jsonPath);
   {
-    const std::string text = sidecarJson(map, hasher.hexDigest()).dump(2) + "\n";
+    const std::string text = sidecarJson(m, total, hasher.hexDigest()).dump(2) + "\n";
     std::ofstream out(json.tempPath(), std::ios::binary | std::ios::trunc);
     if (!out) writeFailed(csvPath, "cannot create " + json.tempPath() + ": " + std::strerror(errno));
     out.write(text.data(), static_cast<std::streamsize>(text.size()));

@@ -5,6 +5,7 @@
 //   header (bistatic):   freq_hz,theta_deg,phi_deg,theta_s_deg,phi_s_deg,pol,rcs_m2,rcs_dbsm,s_re,s_im
 //   sidecar NAME.json beside NAME.csv: tool version, input and its SHA-256, method, rays per
 //   wavelength at the highest frequency, max bounces, frequencies, grids, polarizations, wall time.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +53,11 @@ class RcsMap {
 
 // Writes NAME.csv and NAME.json atomically (temporary files, then rename).
 void writeRcsMap(const RcsMap& map, const std::string& csvPath);
+// The same files from a sample source instead of an in-memory map (sweeps that stream their
+// results): source(fi, dir, out) fills out[0 .. npol) for frequency fi and direction
+// dir = ti * n_phi + pi; it is called once per (fi, dir) in row order (fi slowest).
+using RcsSampleSource = std::function<void(size_t fi, size_t dir, Complex* out)>;
+void writeRcsMapStreamed(const RcsMapMeta& meta, const RcsSampleSource& source, const std::string& csvPath);
 // Reads and checks: exact header, sidecar present and consistent with the rows (grids,
 // frequencies, pols, row count), every row parses; InputError naming the file (and the line or
 // JSON pointer) otherwise.
