@@ -24,7 +24,7 @@ namespace {
 constexpr const char* kMagic = "tagforge-checkpoint";
 constexpr int kFormat = 1;
 constexpr double kChunkSeconds = 2.0;
-constexpr double kChunkBytes = 64.0 * 1024 * 1024;
+constexpr double kChunkBytes = 4.0 * 1024 * 1024;
 
 uint64_t fnv1a(uint64_t index, std::string_view payload) {
   uint64_t h = 1469598103934665603ull;

@@ -15,7 +15,7 @@
 //
 // Parameters:
 //   chunk     items per chunk (>= 1; 0 = automatic: starts at 4 x threads x ranks, then sized to
-//             about 2 s of work and at most 64 MiB of results per chunk)
+//             about 2 s of work and at most 4 MiB of results per chunk)
 //   total     number of items (>= 1)
 #include <cstdint>
 #include <cstdio>

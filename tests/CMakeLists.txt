@@ -79,6 +79,16 @@ tagforge_add_tests(tagforge_tests_readout
 
 
 # ---- [scale] MPI and resume tests ----
+tagforge_add_tests(tagforge_tests_scale
+  LIBS tagforge::em
+  SOURCES
+    scale/sweep_file_test.cpp
+    scale/scale_cli_test.cpp)
+target_compile_definitions(tagforge_tests_scale PRIVATE TAGFORGE_CLI="$<TARGET_FILE:tagforge>")
+if(TAGFORGE_WITH_MPI AND MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(tagforge_tests_scale PRIVATE TAGFORGE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(tagforge_tests_scale tagforge)
 
 
 # ---- [hardening] tests ----
