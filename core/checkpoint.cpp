@@ -164,6 +164,7 @@ ChunkedRunResult runChunked(const ChunkedRunSpec& spec,
     }
   }
   bool othersFailed = false;
+  size_t written = 0;  // items appended by this run (rank 0)
   if (!mpi::allTrue(!error)) {
     if (error) std::rethrow_exception(error);
     throw InputError(spec.checkpoint_path, "", "checkpoint: rank 0 could not open it (its error is above)");
@@ -203,6 +204,7 @@ ChunkedRunResult runChunked(const ChunkedRunSpec& spec,
           pos[r] += len;
         }
         writer->flush();
+        written += end - start;
       } catch (...) {
         error = std::current_exception();
       }
@@ -222,8 +224,17 @@ ChunkedRunResult runChunked(const ChunkedRunSpec& spec,
       break;
     }
   }
-  if (error) std::rethrow_exception(error);
-  if (othersFailed) throw InternalError("stopped: another MPI rank failed (its error is above)");
+  if (error || othersFailed) {
+    // Keep a checkpoint only when it holds finished work: a run that fails on its first chunk
+    // (bad input found by the solver) leaves no file behind.
+    if (me == 0 && writer && result.reused + written == 0) {
+      writer.reset();
+      std::error_code ec;
+      std::filesystem::remove(spec.checkpoint_path, ec);
+    }
+    if (error) std::rethrow_exception(error);
+    throw InternalError("stopped: another MPI rank failed (its error is above)");
+  }
   return result;
 }
 
