@@ -18,7 +18,7 @@ namespace {
 int g_rank = 0, g_size = 1;
 bool g_initialised = false;
 
-bool launchedByMpi() {
+[[maybe_unused]] bool launchedByMpi() {
   if (const char* v = std::getenv("TAGFORGE_MPI")) return std::strcmp(v, "0") != 0;
   for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
     if (std::getenv(var)) return true;

@@ -237,6 +237,20 @@ TEST_F(Scale, MpiTwoRanksWriteTheSingleProcessFiles) {
   EXPECT_EQ(sidecarWithoutTime(dir_ / "one.json"), sidecarWithoutTime(dir_ / "two.json"));
   EXPECT_FALSE(fs::exists(two + ".ckpt"));
 
+  // A single-process run killed partway, resumed on 2 ranks: the checkpoint does not depend on
+  // the rank count.
+  const std::string three = (dir_ / "three.csv").string();
+  std::vector<std::string> slow = args(three);
+  slow.insert(slow.end() - 1, {"--checkpoint-chunk", "2"});
+  ASSERT_TRUE(killPartway(slow, three + ".ckpt", 120 + 2 * 120)) << "the sweep finished before it was killed";
+  const Done e = run(slow, true);
+  ASSERT_EQ(e.code, 0) << e.err;
+  const auto je = nlohmann::json::parse(e.out);
+  EXPECT_GE(je["directions_reused"].get<int>(), 2);
+  EXPECT_EQ(je["directions_reused"].get<int>() + je["directions_computed"].get<int>(), 19 * 7);
+  EXPECT_TRUE(slurp(one) == slurp(three)) << "map resumed on 2 ranks differs from the single-process map";
+  EXPECT_EQ(sidecarWithoutTime(dir_ / "one.json"), sidecarWithoutTime(dir_ / "three.json"));
+
   const std::string spec = std::string(TAGFORGE_SOURCE_DIR) + "/examples/millisign_8bit.json";
   auto map = [&](const std::string& o) {
     return std::vector<std::string>{"readout", "slant", spec, "--range", "4,8", "--theta", "30:60:15", "--phi", "0",
