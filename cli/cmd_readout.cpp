@@ -361,7 +361,8 @@ Action registerReadout(CLI::App& app) {
     Json arr = Json::array();
     {
       AtomicFile file(o->output);
-      std::FILE* f = std::fopen(file.tempPath().c_str(), "wb");
+      std::unique_ptr<std::FILE, int (*)(std::FILE*)> fp(std::fopen(file.tempPath().c_str(), "wb"), &std::fclose);
+      std::FILE* f = fp.get();
       if (!f) throw InputError(o->output, "", "cannot write the map: cannot create " + file.tempPath());
       bool okWrite = std::fputs((std::string(readout::kReadabilityHeader) + "\n").c_str(), f) >= 0;
       CheckpointReader reader(spec.checkpoint_path, total);
@@ -374,7 +375,7 @@ Action registerReadout(CLI::App& app) {
         readable += j["detection_rate"].get<double>() >= 0.9 ? 1 : 0;
         if (o->json) arr.push_back(j);
       }
-      okWrite = std::fclose(f) == 0 && okWrite;
+      okWrite = std::fclose(fp.release()) == 0 && okWrite;
       if (!okWrite) throw InputError(o->output, "", "cannot write the map to " + file.tempPath());
       try {
         file.commit();
