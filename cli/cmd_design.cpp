@@ -6,6 +6,7 @@
 //   tradeoff.json    the CR-size curve (MilliSign Fig. 5b) and the s1 trade-off (Fig. 5d)
 //   tag_rcs.csv/json RCS map of the whole tag over the required read region (SBR)
 //   cr_rcs.csv/json  RCS map of one mounted CR over the region (the n_y step's input)
+//   report.html      the design report (report/report.h) unless --no-report
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -20,6 +21,7 @@
 #include "em/sweep.h"
 #include "geometry/mesh_io.h"
 #include "geometry/solid.h"
+#include "report/report.h"
 #include "tagforge/version.h"
 
 namespace tagforge::cli {
@@ -27,7 +29,7 @@ namespace tagforge::cli {
 Action registerDesign(CLI::App& app) {
   struct Opts {
     std::string requirements, outdir;
-    bool json = false;
+    bool json = false, noReport = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("design", "Choose CR size, s1, d_x, n_y and the bits from requirements (MilliSign Sec. 5)");
@@ -35,6 +37,7 @@ Action registerDesign(CLI::App& app) {
       ->required();
   cmd->add_option("-o,--output", o->outdir, "Output folder (created; files in it are replaced atomically)")->required();
   cmd->add_flag("--json", o->json, "Print the chosen parameters as one JSON object on stdout");
+  cmd->add_flag("--no-report", o->noReport, "Do not write OUTDIR/report.html");
   return [o]() {
     namespace fs = std::filesystem;
     if (fs::exists(o->outdir) && !fs::is_directory(o->outdir))
@@ -79,6 +82,8 @@ Action registerDesign(CLI::App& app) {
       cr.meta.input_sha256 = sha256FileHex(o->requirements);
       em::writeRcsMap(cr, (dir / "cr_rcs.csv").string());
     }
+    if (!o->noReport)
+      writeFileAtomic((dir / "report.html").string(), report::renderHtml(report::buildReport({o->outdir})));
 
     log::info("design: a1 = a2 = " + formatQuantity(d.a1, Quantity::Length) + ", a3 = " +
               formatQuantity(d.a3, Quantity::Length) + " (s1 = " + std::to_string(d.s1) + "), d_x = " +
