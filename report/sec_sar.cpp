@@ -31,8 +31,8 @@ Section sarSection(const readout::SarScenario& sc, const readout::SarRunResult& 
     for (int j = 0; j < b.n[1]; ++j)
       for (int i = 0; i < b.n[0]; ++i)
         z[size_t(j) * b.n[0] + i] = r.image[size_t(i) + size_t(b.n[0]) * (size_t(j) + size_t(b.n[1]) * size_t(k))];
-    // Decimate very large images to at most ~160 x 160 cells (nearest sample) to keep the page small.
-    const int di = std::max(1, b.n[0] / 160), dj = std::max(1, b.n[1] / 160);
+    // Decimate very large images to at most ~200 x 200 cells (every di-th sample) to keep the page small.
+    const int di = std::max(1, (b.n[0] + 199) / 200), dj = std::max(1, (b.n[1] + 199) / 200);
     std::vector<double> xd, yd, zd;
     for (int i = 0; i < b.n[0]; i += di) xd.push_back(xs[size_t(i)]);
     for (int j = 0; j < b.n[1]; j += dj) yd.push_back(ys[size_t(j)]);

@@ -73,8 +73,8 @@ Section tagViewsSection(const geometry::Mesh& mesh, const geometry::CrArrayParam
     const double dx0 = -0.35 * std::max(cr->d_x, cr->a3) * 1e3, dx1 = x1 + 0.25 * cr->a3 * 1e3;
     detail.xRange(dx0, dx1).yRange(zlo - 0.6 * (zhi - zlo), zhi + 0.6 * (zhi - zlo));
     drawView(detail, mesh, 0, 2, 1, -1.0);
-    detail.dimension(x1, zlo, x1, zhi, "height " + fmtMm((zhi - zlo) * 1e-3), -18);
-    detail.dimension(0, zhi, cr->a3 * 1e3, zhi, "a3 " + fmtMm(cr->a3), 16);
+    detail.dimension(x1, zlo, x1, zhi, "height " + fmtMm((zhi - zlo) * 1e-3), 18);
+    detail.dimension(0, zhi, cr->a3 * 1e3, zhi, "a3 " + fmtMm(cr->a3), -16);
     detailSvg = detail.svg();
     what = "cr_array_tag: bits \"" + cr->bits + "\", d_x " + fmtMm(cr->d_x) + ", n_y " + std::to_string(cr->n_y) + ", p_y " +
            fmtMm(cr->p_y) + ", CR a1 " + fmtMm(cr->a1) + ", a2 " + fmtMm(cr->a2) + ", a3 " + fmtMm(cr->a3) + ", tilt " +

@@ -293,6 +293,8 @@ void Plot::dataBounds(double* xlo, double* xhi, double* ylo, double* yhi) const 
 
 namespace {
 
+constexpr int kColourBands = 64;  // heat-map cells and the colour bar use the same discrete colours
+
 // Cell edges of a cell-centre axis.
 std::vector<double> cellEdges(const std::vector<double>& v) {
   std::vector<double> e(v.size() + 1);
@@ -359,14 +361,20 @@ std::string Plot::svg() const {
   }
   const bool legend = legendEntries() >= 2;
   const double left = 74, top = title_.empty() ? 16 : 34, bottom = 50;
-  const double right = 20 + (heat_.has_value ? 90 : 0) + (legend ? 170 : 0);
+  // Legend column wide enough for the longest name (about 7 px per character at 12 px).
+  size_t longest = 0;
+  for (const auto& s : series_) longest = std::max(longest, s.name.size());
+  const double legendWidth = std::clamp(40.0 + 7.0 * double(longest), 120.0, 320.0);
+  const double right = 20 + (heat_.has_value ? 90 : 0) + (legend ? legendWidth : 0);
   const double pw = width_ - left - right, ph = height_ - top - bottom;
   TF_CHECK_GT(pw, 50.0);
   if (equal_) {
     // Grow the shorter range so one data unit has the same length on both axes; with room
     // for the dimension labels around the drawing.
-    const double padx = 0.12 * (xhi - xlo), pady = 0.18 * (yhi - ylo) + 0.02 * (xhi - xlo);
-    xlo -= padx, xhi += padx, ylo -= pady, yhi += pady;
+    if (!heat_.has_value) {
+      const double padx = 0.12 * (xhi - xlo), pady = 0.18 * (yhi - ylo) + 0.02 * (xhi - xlo);
+      xlo -= padx, xhi += padx, ylo -= pady, yhi += pady;
+    }
     const double sx = (xhi - xlo) / pw, sy = (yhi - ylo) / ph;
     if (sx > sy) {
       const double m = 0.5 * (ylo + yhi), h = 0.5 * sx * ph;
@@ -411,17 +419,26 @@ std::string Plot::svg() const {
     const HeatMap& h = heat_.map;
     const auto ex = cellEdges(h.xs), ey = cellEdges(h.ys);
     const size_t nx = h.xs.size();
+    // Cells take one of the colour bar's kColourBands colours; runs of equal colour along a row
+    // become one rectangle (large smooth images stay small).
+    auto band = [&](double v) {
+      if (!std::isfinite(v)) return -1;
+      return std::clamp(static_cast<int>(std::floor((v - h.zlo) / (h.zhi - h.zlo) * kColourBands)), 0, kColourBands - 1);
+    };
     w.open("g", {{"shape-rendering", "crispEdges"}});
     for (size_t j = 0; j < h.ys.size(); ++j)
-      for (size_t i = 0; i < nx; ++i) {
-        const double v = h.z[j * nx + i];
-        const std::string fill = std::isfinite(v) ? colormap((v - h.zlo) / (h.zhi - h.zlo)).hex() : "#bdbdbd";
-        const double x0 = X(ex[i]), x1 = X(ex[i + 1]), y0 = Y(ey[j + 1]), y1 = Y(ey[j]);
-        w.element("rect", {{"x", fmtNum(std::min(x0, x1))},
-                           {"y", fmtNum(std::min(y0, y1))},
-                           {"width", fmtNum(std::abs(x1 - x0) + 0.5)},
-                           {"height", fmtNum(std::abs(y1 - y0) + 0.5)},
+      for (size_t i = 0; i < nx;) {
+        const int b = band(h.z[j * nx + i]);
+        size_t k = i + 1;
+        while (k < nx && band(h.z[j * nx + k]) == b) ++k;
+        const std::string fill = b >= 0 ? colormap((b + 0.5) / kColourBands).hex() : "#bdbdbd";
+        const double x0 = X(ex[i]), x1 = X(ex[k]), y0 = Y(ey[j + 1]), y1 = Y(ey[j]);
+        w.element("rect", {{"x", fmtNum(std::min(x0, x1), 5)},
+                           {"y", fmtNum(std::min(y0, y1), 5)},
+                           {"width", fmtNum(std::abs(x1 - x0) + 0.5, 4)},
+                           {"height", fmtNum(std::abs(y1 - y0) + 0.5, 4)},
                            {"fill", fill}});
+        i = k;
       }
     w.close();
   }
@@ -537,11 +554,11 @@ std::string Plot::svg() const {
 
   double rx = left + pw + 18;
   if (heat_.has_value) {
-    // Colour bar: 64 bands from zlo (bottom) to zhi (top), ticks on its right.
+    // Colour bar: kColourBands bands from zlo (bottom) to zhi (top), ticks on its right.
     const HeatMap& h = heat_.map;
-    const double bw = 16, n = 64;
+    const double bw = 16, n = kColourBands;
     w.open("g", {{"shape-rendering", "crispEdges"}});
-    for (int k = 0; k < 64; ++k) {
+    for (int k = 0; k < kColourBands; ++k) {
       const double y0 = top + ph - (k + 1) * ph / n;
       w.element("rect", {{"x", fmtNum(rx)}, {"y", fmtNum(y0)}, {"width", fmtNum(bw)}, {"height", fmtNum(ph / n + 0.5)},
                          {"fill", colormap((k + 0.5) / n).hex()}});

@@ -11,7 +11,7 @@
 // |----------------|------|---------|-------------------------------------------------|
 // | width, height  | px   | 860x400 | > 200 each (the plot area is what the margins leave) |
 // | equal_aspect   | -    | false   | true: one data unit is as long on x as on y (drawings) |
-// | heat map zlo/zhi | z unit | data min/max | zlo < zhi (NaN cells are drawn grey)      |
+// | heat map zlo/zhi | z unit | data min/max | zlo < zhi; 64 discrete colours (NaN cells grey) |
 //
 // Numbers in the SVG are printed with fmtNum (%.6g, "C" locale), so the same plot gives the
 // same bytes.

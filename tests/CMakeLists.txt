@@ -67,6 +67,22 @@ tagforge_add_tests(tagforge_tests_readout
     readout/sar_test.cpp)
 
 # ---- [report] tests (report/) ----
+tagforge_add_tests(tagforge_tests_report
+  LIBS tagforge::report
+  SOURCES
+    report/svg_plot_test.cpp
+    report/sections_test.cpp)
+# The bundled example's design report rendered in headless Chromium (tests/report/render_test.py):
+# PNG not blank, section headings, HTML parses, nothing external; bad input exits 2 with no file.
+find_program(TAGFORGE_CHROMIUM NAMES chromium chromium-browser)
+find_program(TAGFORGE_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(TAGFORGE_PYTHON3)
+  add_test(NAME report_render_chromium
+    COMMAND ${TAGFORGE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/report/render_test.py
+      --tagforge $<TARGET_FILE:tagforge> --source ${PROJECT_SOURCE_DIR}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/report_render --chromium "${TAGFORGE_CHROMIUM}")
+  set_tests_properties(report_render_chromium PROPERTIES TIMEOUT 180)
+endif()
 
 
 # ---- [data] capture tests ----
