@@ -74,9 +74,12 @@ Section slantFor(const geometry::CrArrayParams& tag, const readout::RadarParams&
   if (!crMapPath.empty()) {
     auto map = std::make_shared<em::RcsMap>(em::readRcsMap(crMapPath));
     const auto& m = map->meta;
+    // The CRs see the radar a little off the nominal look (they sit up to half the tag away from
+    // its origin): keep kMarginDeg inside the map's grid, else fall back to SBR.
+    constexpr double kMarginDeg = 3.0;
     const double td = at[1] * 180 / M_PI, pd = at[2] * 180 / M_PI;
-    useMap = !m.theta_deg.empty() && !m.phi_deg.empty() && td >= m.theta_deg.front() - 1e-9 && td <= m.theta_deg.back() + 1e-9 &&
-             pd >= m.phi_deg.front() - 1e-9 && pd <= m.phi_deg.back() + 1e-9;
+    useMap = !m.theta_deg.empty() && !m.phi_deg.empty() && td >= m.theta_deg.front() + kMarginDeg &&
+             td <= m.theta_deg.back() - kMarginDeg && pd >= m.phi_deg.front() + kMarginDeg && pd <= m.phi_deg.back() - kMarginDeg;
     if (useMap) {
       t.model = readout::mapCrModel(map, crMapPath);
       in.cr_model = "interpolated from the CR map " + crMapPath;
