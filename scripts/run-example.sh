@@ -26,7 +26,9 @@ rc=0
 $tf check out/design/design.json --junit out/design/rules.xml || rc=$?
 if [ "$rc" -gt 1 ]; then exit "$rc"; fi
 if [ "$rc" -eq 1 ]; then echo "check: some design rules fail (see above; out/design/rules.xml)" >&2; fi
+# The design report (docs/report.md): one self-contained HTML page with every plot of the design folder.
+$tf report out/design -o out/report.html
 # Hawkeye HD-FMCW: 100 FSK tags localized in 3-D by three radars in one interrogation.
 $tf readout fsk examples/fsk_3d_100_tags.json --json > out/fsk_3d_100_tags.json
 echo "outputs in out/: EM surface (metres) millisign_8bit.stl/.glb, fabrication solid (mm) millisign_8bit_solid_mm.stl," \
-     "RCS map millisign_8bit_rcs_phi0.csv (+ .json sidecar), design/ (design.json, tag.json, meshes, maps, readability.csv, rules.xml), readout_12p6m.json, fsk_3d_100_tags.json" >&2
+     "RCS map millisign_8bit_rcs_phi0.csv (+ .json sidecar), design/ (design.json, tag.json, meshes, maps, readability.csv, rules.xml, report.html), report.html, readout_12p6m.json, fsk_3d_100_tags.json" >&2

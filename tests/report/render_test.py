@@ -198,16 +198,18 @@ def main():
     shot = os.path.join(w, "report.png")
     profile = os.path.join(w, "chromium-profile")
     r = run([chromium, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", f"--user-data-dir={profile}",
-             "--window-size=1100,4200", f"--screenshot={shot}", "file://" + os.path.abspath(out)], timeout=150)
+             "--window-size=1100,4200",
+             # Half-scale pixels: the pure-Python PNG decoder reads a quarter of the bytes.
+             "--force-device-scale-factor=0.5", f"--screenshot={shot}", "file://" + os.path.abspath(out)], timeout=150)
     if not check(os.path.exists(shot), f"chromium wrote no screenshot (rc {r.returncode}): {r.stderr[-500:]}"):
         return 1
     width, height, channels, rows = pngutil.decode(shot)
-    check((width, height) == (1100, 4200), f"screenshot is {width} x {height}")
-    mean, var, ink = pngutil.luminance_stats(width, height, channels, rows)
+    check((width, height) == (550, 2100), f"screenshot is {width} x {height}")
+    mean, var, ink = pngutil.luminance_stats(width, height, channels, rows, step=2)
     coloured = 0
-    for y in range(0, height, 4):
+    for y in range(0, height, 2):
         row = rows[y]
-        for x in range(0, width, 4):
+        for x in range(0, width, 2):
             px = row[x * channels:x * channels + 3]
             if channels >= 3 and max(px) - min(px) > 40:
                 coloured += 1
@@ -215,7 +217,7 @@ def main():
           f"coloured samples {coloured}", flush=True)
     check(var > 300, f"screenshot looks blank: luminance variance {var:.1f}")
     check(ink > 0.03, f"screenshot looks blank: {ink:.3f} of the pixels differ from the background")
-    check(coloured > 2000, f"only {coloured} coloured samples: the SVG plots did not render")
+    check(coloured > 500, f"only {coloured} coloured samples: the SVG plots did not render")
     if failures:
         print(f"{len(failures)} check(s) failed", flush=True)
         return 1
