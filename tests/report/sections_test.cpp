@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "design/rules.h"
 #include "geometry/generators.h"
+#include "geometry/spec.h"
 #include "readout/readability.h"
 #include "report/report.h"
 #include "report/svg_plot.h"
@@ -252,4 +253,33 @@ TEST(ReportInputs, SarScenarioReportIsDeterministic) {
   EXPECT_NE(t.find("true position"), std::string::npos);
   EXPECT_NE(t.find("seed 1"), std::string::npos);
   EXPECT_EQ(renderHtml(a), renderHtml(b));
+}
+
+TEST(ReportSlant, ProfileShowsBaselineRootsClustersAndTruth) {
+  const geometry::Spec spec = geometry::loadSpec(std::string(TAGFORGE_SOURCE_DIR) + "/examples/millisign_8bit.json");
+  const auto* cr = std::get_if<geometry::CrArrayParams>(&spec.shape);
+  ASSERT_NE(cr, nullptr);
+  SlantProfileInput in;
+  in.radar = readout::radarPreset("ti-iwr1443");
+  in.proc.max_range_m = in.radar.maxUnaliasedRange();
+  readout::SceneTag t;
+  t.name = "tag";
+  t.cr = *cr;
+  t.model = readout::sbrCrModel(*cr, 10.0);
+  in.scene.tags.push_back(t);
+  in.r = 6.0, in.theta = 45 * M_PI / 180, in.phi = 0;
+  in.seed = 3;
+  in.cr_model = "SBR";
+  in.source = "millisign_8bit.json";
+  const Section s = slantProfileSection(in);
+  EXPECT_EQ(figures(s), 1u);
+  const std::string txt = allText(s);
+  for (const char* want : {"range FFT (baseline)", "Root-MUSIC roots, cluster 0", "FFT peaks", "true ranges of the &#39;1&#39; bits",
+                           "slant range (m)", "power (dBm)", "seed 3"})
+    EXPECT_NE(txt.find(want), std::string::npos) << "missing \"" << want << "\"";
+  const Table* tab = firstTable(s);
+  ASSERT_NE(tab, nullptr);
+  ASSERT_EQ(tab->rows.size(), 2u);
+  // At 6 m, 45 deg the MilliSign tag reads cleanly (MilliSign Sec. 7.2.1 reads it at 12.6 m).
+  EXPECT_EQ(tab->rows[0][3], "\"" + cr->bits + "\"") << "Root-MUSIC decoded " << tab->rows[0][3];
 }
