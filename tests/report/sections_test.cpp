@@ -283,3 +283,22 @@ TEST(ReportSlant, ProfileShowsBaselineRootsClustersAndTruth) {
   // At 6 m, 45 deg the MilliSign tag reads cleanly (MilliSign Sec. 7.2.1 reads it at 12.6 m).
   EXPECT_EQ(tab->rows[0][3], "\"" + cr->bits + "\"") << "Root-MUSIC decoded " << tab->rows[0][3];
 }
+
+TEST(ReportFsk, ScenarioSectionHasTheCdfAndTheTable) {
+  const std::string path = std::string(TAGFORGE_SOURCE_DIR) + "/examples/fsk_1d_ranging.json";
+  const readout::FskScenario sc = readout::loadFskScenario(path);
+  const readout::FskRunResult r = readout::runFskScenario(sc, 1, 7);
+  const Section s = fskSection(sc, r, 7, path);
+  EXPECT_EQ(figures(s), 2u);  // CDF, range error against range (1-D)
+  const std::string txt = allText(s);
+  for (const char* want : {"localization error (mm)", "CDF (-)", "HD-FMCW (", "seed 7", "true range (m)", "range error (mm)"})
+    EXPECT_NE(txt.find(want), std::string::npos) << "missing \"" << want << "\"";
+  const Table* tab = nullptr;
+  for (const auto& b : s.blocks)
+    if (const auto* t = std::get_if<Table>(&b)) tab = t;
+  ASSERT_NE(tab, nullptr);
+  EXPECT_EQ(tab->rows.size(), std::min<size_t>(r.tags.size(), 40));
+  // The error column is the run's RMS error in mm.
+  ASSERT_FALSE(r.tags.empty());
+  EXPECT_EQ(tab->rows[0][4], fmtFixed(r.tags[0].error_m * 1e3, 3));
+}
