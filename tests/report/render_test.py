@@ -3,7 +3,7 @@
 
 1. `tagforge design examples/requirements_millisign.json -o W/design` (writes report.html),
    a small readability map into the folder, then `tagforge report W/design -o W/report.html`
-   twice (byte-identical) and once for a sar + fsk scenario.
+   twice (byte-identical) and once for a sar scenario.
 2. The HTML parses (html.parser, balanced elements), has the expected section headings, a
    caption under every figure, and references nothing external (no http:, https:, //, src=,
    @import, url(, <script>, <link>, <img>).
@@ -163,14 +163,13 @@ def main():
 
     # Readout scenarios run in-process.
     scen = os.path.join(w, "scenarios.html")
-    r = run([tf, "-q", "report", os.path.join(src, "examples/sar_fig2a.json"), os.path.join(src, "examples/fsk_1d_ranging.json"),
-             "-o", scen])
+    # (the fsk section has its own GoogleTest; the sar scenario is fast)
+    r = run([tf, "-q", "report", os.path.join(src, "examples/sar_fig2a.json"), "-o", scen])
     check(r.returncode == 0, f"scenario report failed: {r.stderr[-500:]}")
     if os.path.exists(scen):
         ps, st = parse_html(scen)
-        check(any(h.startswith("UHF-RFID SAR") for h in ps.h2) and any(h.startswith("HD-FMCW") for h in ps.h2),
-              f"scenario headings {ps.h2}")
-        for want in ("C_AP (-)", "true position", "estimate", "CDF (-)", "localization error (mm)"):
+        check(any(h.startswith("UHF-RFID SAR") for h in ps.h2), f"scenario headings {ps.h2}")
+        for want in ("C_AP (-)", "true position", "estimate", "CDF (-)", "localization error (cm)"):
             check(want in st, f"scenario report lacks {want!r}")
 
     # Bad input: exit 2, message names the file, no output, an earlier file intact.
