@@ -107,6 +107,18 @@ Section readabilitySection(const std::vector<ReadabilityRow>& all, const std::st
                                 fmtNum(r, 4) + " m, with the threshold contour at " + fmtNum(rate_threshold, 3) +
                                 " (MilliSign Fig. 11d). " + how});
     }
+    Plot d("theta (deg)", "detection rate (-)");
+    d.title("Detection rate at " + fmtNum(r, 4) + " m");
+    for (size_t j = 0; j < ps.size(); ++j) {
+      std::vector<double> y;
+      for (size_t i = 0; i < ts.size(); ++i) y.push_back(rate[j * ts.size() + i]);
+      d.line(ts, y, "phi = " + fmtNum(ps[j], 4) + " deg");
+      d.scatter(ts, y, "", {int(j), MarkerShape::Circle, 3, true});
+    }
+    d.hline(rate_threshold, "threshold " + fmtNum(rate_threshold, 3), {7, true, 1.4});
+    d.yRange(-0.02, 1.05);
+    s.add(Figure{d.svg(), "Detection rate against theta, one line per phi, at " + fmtNum(r, 4) + " m, with the threshold " +
+                              fmtNum(rate_threshold, 3) + " (MilliSign Fig. 11d). " + how});
     Plot q("theta (deg)", "SNR (dB)");
     q.title("SNR of the coding peaks at " + fmtNum(r, 4) + " m");
     for (size_t j = 0; j < ps.size(); ++j) {

@@ -105,7 +105,7 @@ TEST(ReportReadability, ParsesTheMapAndRejectsBadInput) {
   ASSERT_EQ(rows.size(), 9u);
   EXPECT_DOUBLE_EQ(rows[4].theta_deg, 40.0);
   const Section s = readabilitySection(rows, "r.csv", 0.9, 17.5);
-  EXPECT_EQ(figures(s), 2u);
+  EXPECT_EQ(figures(s), 3u);  // rate map, rate against theta, SNR against theta
   const std::string t = allText(s);
   EXPECT_NE(t.find("6 of 9 positions read"), std::string::npos) << t.substr(0, 400);
   EXPECT_NE(t.find("rate = 0.9"), std::string::npos);
