@@ -82,8 +82,11 @@ Action registerDesign(CLI::App& app) {
       cr.meta.input_sha256 = sha256FileHex(o->requirements);
       em::writeRcsMap(cr, (dir / "cr_rcs.csv").string());
     }
-    if (!o->noReport)
-      writeFileAtomic((dir / "report.html").string(), report::renderHtml(report::buildReport({o->outdir})));
+    if (!o->noReport) {
+      report::ReportOptions ro;
+      ro.folder_extras = false;  // not an earlier run's readability.csv / rules.xml
+      writeFileAtomic((dir / "report.html").string(), report::renderHtml(report::buildReport({o->outdir}, ro)));
+    }
 
     log::info("design: a1 = a2 = " + formatQuantity(d.a1, Quantity::Length) + ", a3 = " +
               formatQuantity(d.a3, Quantity::Length) + " (s1 = " + std::to_string(d.s1) + "), d_x = " +

@@ -114,11 +114,11 @@ void addDesign(Document& doc, const std::string& designPath, const std::string& 
     doc.sections.push_back(rcsMapSection(em::readRcsMap(p), p, "RCS of one mounted CR (the n_y step's map)", "rcs-cr", opt.rcs));
   if (const auto p = file("tradeoff.json"); !p.empty()) doc.sections.push_back(tradeoffSection(loadJsonFile(p), p));
   const design::CheckInput ci = design::loadDesignForCheck(designPath);
-  if (const auto p = file("readability.csv"); !p.empty())
+  if (const auto p = opt.folder_extras ? file("readability.csv") : ""; !p.empty())
     doc.sections.push_back(readabilitySection(parseReadabilityCsv(readText(p), p), p, 0.9,
                                               10.0 * std::log10(ci.requirements.snr_threshold)));
   std::string note;
-  const auto rules = designRules(designPath, file("rules.xml"), &note);
+  const auto rules = designRules(designPath, opt.folder_extras ? file("rules.xml") : "", &note);
   doc.sections.push_back(rulesSection(rules, note));
   if (opt.slant)
     doc.sections.push_back(slantFor(ci.tag, ci.requirements.radar, opt.slant_at.value_or(defaultDesignLook(ci.requirements)),

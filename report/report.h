@@ -36,6 +36,9 @@ struct ReportOptions {
   std::optional<int> trials;
   std::optional<std::array<double, 3>> slant_at;  // r (m), theta, phi (rad)
   bool slant = true;
+  // Read readability.csv and rules.xml of a design folder. `tagforge design` turns this off: its
+  // report must not show what an earlier run left in the folder.
+  bool folder_extras = true;
   RcsSectionOptions rcs;
 };
 
