@@ -18,6 +18,7 @@ add_library(tagforge_design
   rules/height.cpp
   rules/solid.cpp
   rules/readout.cpp
+  output.cpp
   junit.cpp)
 add_library(tagforge::design ALIAS tagforge_design)
 target_link_libraries(tagforge_design PUBLIC tagforge::em tagforge::geometry tagforge::readout tagforge::core tagforge::solid

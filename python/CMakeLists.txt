@@ -36,7 +36,7 @@ pybind11_add_module(tagforge_python MODULE NO_EXTRAS
 set_target_properties(tagforge_python PROPERTIES
   OUTPUT_NAME tagforge
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
-target_link_libraries(tagforge_python PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design
+target_link_libraries(tagforge_python PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design tagforge::report
   tagforge::readout tagforge::warnings)
 
 set(TAGFORGE_PYTHON_MODULE ON PARENT_SCOPE)

@@ -285,11 +285,18 @@ class DesignTest(TempDirTest):
         self.assertEqual(d["spec"]["type"], "cr_array_tag")
         self.assertIn("cr_size", d["tradeoff"])
         # output_dir holds the CLI's files: equal bytes, up to the timings.
-        self.assertEqual(sorted(os.listdir(self.outdir)), sorted(os.listdir(out)))
-        for name in sorted(os.listdir(out)):
+        def files(root):
+            return sorted(os.path.relpath(os.path.join(dp, f), root) for dp, _, fs in os.walk(root) for f in fs)
+        self.assertEqual(files(self.outdir), files(out))
+        self.assertIn("report.html", files(out))
+        for name in files(out):
             with open(os.path.join(out, name), "rb") as fa, open(os.path.join(self.outdir, name), "rb") as fb:
                 a, b = fa.read(), fb.read()
-            if name in ("design.json", "tag_rcs.json", "cr_rcs.json"):
+            if name == "report.html":  # names its own folder
+                a = a.replace(out.encode(), b"OUT")
+                b = b.replace(self.outdir.encode(), b"OUT")
+                self.assertEqual(a, b, name)
+            elif name in ("design.json", "tag_rcs.json", "cr_rcs.json") or name.startswith("s1_sweep" + os.sep) and name.endswith(".json"):
                 ja, jb = json.loads(a), json.loads(b)
                 for j in (ja, jb):
                     j.pop("wall_time_s", None)
