@@ -13,6 +13,7 @@
 #include "core/log.h"
 #include "core/sha256.h"
 #include "design/design.h"
+#include "design/output.h"
 #include "em/sbr.h"
 #include "em/sweep.h"
 #include "geometry/fab_layout.h"
