@@ -92,7 +92,8 @@ void bindDesign(pyb::module_& m) {
         "reasons, evidence, spec, requirements) plus 'tradeoff'. output_dir: also write the files of `tagforge design -o` "
         "there (design/output.h: design.json, tag.json, tradeoff.json, meshes, maps, s1_sweep/, layout, bom.json; report.html unless report=False)");
   m.def("check", &runCheck, pyb::arg("design"), pyb::arg("requirements") = pyb::none(), pyb::arg("run_em") = true,
-        pyb::arg("run_solid") = true, pyb::arg("run_readout") = true, pyb::arg("readout_frames") = 8,
+        pyb::arg("run_solid") = true, pyb::arg("run_readout") = true,
+        pyb::arg("readout_frames") = design::CheckOptions{}.readout_frames,
         "Design-rule checks of a design (design.json path, or the dict tagforge.design returns): "
         "{'pass': bool, 'rules': [{'id', 'pass', 'value', 'limit', 'unit', 'message'}]}");
 }

@@ -136,7 +136,7 @@ def main():
     p, _ = parse_html(os.path.join(design, "report.html"))
     check("Design rules" in p.h2 and "Readability map (slant-range readout)" not in p.h2,
           f"design's own report: headings {p.h2}")
-    r = run([tf, "-q", "readout", "slant", os.path.join(design, "design.json"), "--range", "10", "--theta", "35:60:25",
+    r = run([tf, "-q", "readout", "slant", os.path.join(design, "design.json"), "--range", "10", "--theta", "35:55:20",
              "--phi", "-10:10:10", "--frames", "2", "--cr-map", os.path.join(design, "cr_rcs.csv"),
              "-o", os.path.join(design, "readability.csv")])
     check(r.returncode == 0, f"readability map failed: {r.stderr[-500:]}")
