@@ -13,52 +13,30 @@
 #include <sstream>
 
 #include "core/json_reader.h"
+#include "support/cli.h"
 
 namespace fs = std::filesystem;
 using tagforge::Json;
 
 namespace {
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using tagforge::test::RunResult;
+using tagforge::test::slurp;
 
 const std::string kExamples = std::string(TAGFORGE_SOURCE_DIR) + "/examples/";
 const std::string kTag = kExamples + "millisign_8bit.json";
 const std::string kFsk = kExamples + "fsk_range_angle.json";
 
-class CaptureCli : public ::testing::Test {
+class CaptureCli : public tagforge::test::TempDirTest {
  protected:
+  CaptureCli() : TempDirTest("tagforge_capcli_") {}
   void SetUp() override {
     // Idle OpenMP workers sleep instead of spinning: the CPU is shared with the other tests (results
     // do not depend on threads).
     ::setenv("OMP_WAIT_POLICY", "passive", 0);
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("tagforge_capcli_" + std::to_string(rd()) + std::to_string(::getpid()));
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string p(const std::string& name) const { return (dir_ / name).string(); }
-  RunResult run(const std::string& args) const {
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    const std::string cmd = std::string(TAGFORGE_CLI) + " " + args + " >" + o.string() + " 2>" + e.string() + " </dev/null";
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    fs::remove(o);
-    fs::remove(e);
-    return r;
-  }
   Json runJson(const std::string& args, int code = 0) const {
     const RunResult r = run(args + " --json -q");
     EXPECT_EQ(r.code, code) << args << "\n" << r.err;
@@ -83,7 +61,6 @@ class CaptureCli : public ::testing::Test {
     EXPECT_TRUE(r.out.empty()) << r.out;
     EXPECT_EQ(files(), before) << "an output file was written by: " << args;
   }
-  fs::path dir_;
 };
 
 const std::string kAt = " --at 12.6,45,0 --frames 4 --seed 2";

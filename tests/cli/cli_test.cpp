@@ -13,50 +13,19 @@
 #include <sstream>
 
 #include "core/json_reader.h"
+#include "support/cli.h"
 
 namespace fs = std::filesystem;
 using tagforge::Json;
 
 namespace {
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
+using tagforge::test::RunResult;
+using tagforge::test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-class Cli : public ::testing::Test {
+class Cli : public tagforge::test::TempDirTest {
  protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("tagforge_cli_" + std::to_string(rd()) + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  RunResult run(const std::string& args) const {
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    const std::string cmd = std::string(TAGFORGE_CLI) + " " + args + " >" + o.string() + " 2>" + e.string() + " </dev/null";
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    fs::remove(o);
-    fs::remove(e);
-    return r;
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
+  Cli() : TempDirTest("tagforge_cli_") {}
   // Files in the test folder other than the inputs we wrote.
   std::vector<std::string> outputs(const std::vector<std::string>& inputs) const {
     std::vector<std::string> out;
@@ -78,8 +47,6 @@ class Cli : public ::testing::Test {
     EXPECT_EQ(outputs({"spec.json"}), std::vector<std::string>{}) << "an output file was written";
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
-
-  fs::path dir_;
 };
 
 const std::string kGood = R"({"type": "cr_array_tag", "bits": "101", "d_x": "75 mm", "n_y": 2, "p_y": "36 mm",

@@ -21,6 +21,7 @@
 #include "geometry/fab_layout.h"
 #include "geometry/solid.h"
 #include "geometry/spec.h"
+#include "support/cli.h"
 #include "support/near.h"
 
 using namespace tagforge;
@@ -153,12 +154,7 @@ Gerber parseGerber(const std::string& text) {
   return g;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using tagforge::test::slurp;
 
 VaaTagParams hawkeye() {
   const Spec s = loadSpec(std::string(TAGFORGE_SOURCE_DIR) + "/examples/hawkeye_vaa_4x4.json");
@@ -640,32 +636,11 @@ TEST(FabBom, OneCrTagAgainstHandCalculation) {
 
 // ---------------------------------------------------------------- the command
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
+using tagforge::test::RunResult;
 
-class FabCli : public ::testing::Test {
+class FabCli : public tagforge::test::TempDirTest {
  protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("tagforge_fab_" + std::to_string(rd()) + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  RunResult run(const std::string& args) const {
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    const std::string cmd = std::string(TAGFORGE_CLI) + " " + args + " >" + o.string() + " 2>" + e.string();
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    fs::remove(o);
-    fs::remove(e);
-    return r;
-  }
-  fs::path dir_;
+  FabCli() : TempDirTest("tagforge_fab_") {}
 };
 
 TEST_F(FabCli, VaaTagWritesGerbersAndManifest) {

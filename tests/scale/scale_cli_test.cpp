@@ -17,26 +17,16 @@
 #include <sstream>
 #include <thread>
 
+#include "support/cli.h"
+
 extern char** environ;
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string sidecarWithoutTime(const fs::path& p) {
-  std::stringstream in(slurp(p));
-  std::string line, out;
-  while (std::getline(in, line))
-    if (line.find("\"wall_time_s\"") == std::string::npos) out += line + "\n";
-  return out;
-}
+using tagforge::test::sidecarWithoutTime;
+using tagforge::test::slurp;
 
 // Checkpoint records after the header line (each: index, length, payload, check).
 size_t checkpointBytes(const fs::path& p) {
@@ -56,20 +46,9 @@ struct Done {
   std::string out, err;
 };
 
-class Scale : public ::testing::Test {
+class Scale : public tagforge::test::TempDirTest {
  protected:
-  void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("tagforge_scale_" + std::to_string(rd()) + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
+  Scale() : TempDirTest("tagforge_scale_") {}
 
   Proc start(std::vector<std::string> args, bool mpi = false) {
     if (mpi) {
@@ -125,7 +104,6 @@ class Scale : public ::testing::Test {
     return d.code == -1;
   }
 
-  fs::path dir_;
   int counter_ = 0;
 };
 

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "support/cli.h"
 #include "core/checkpoint.h"
 #include "em/sbr.h"
 #include "em/sweep.h"
@@ -23,21 +24,8 @@ using namespace tagforge::em;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// The sidecar without its wall_time_s line (the only field that may differ between runs).
-std::string sidecarWithoutTime(const fs::path& p) {
-  std::stringstream in(slurp(p));
-  std::string line, out;
-  while (std::getline(in, line))
-    if (line.find("\"wall_time_s\"") == std::string::npos) out += line + "\n";
-  return out;
-}
+using tagforge::test::sidecarWithoutTime;
+using tagforge::test::slurp;
 
 // Wraps a solver: counts solve() calls and throws once `failAfter` calls have been made.
 class CountingSolver : public Solver {
