@@ -6,7 +6,8 @@ add_library(tagforge_core
   sha256.cpp
   log.cpp
   mpi.cpp
-  checkpoint.cpp)
+  checkpoint.cpp
+  xml.cpp)
 add_library(tagforge::core ALIAS tagforge_core)
 target_include_directories(tagforge_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)

@@ -99,7 +99,6 @@ CheckInput loadDesignForCheck(const std::string& path);
 // JUnit XML: <testsuites><testsuite name tests failures> with one <testcase> per rule and a
 // <failure message=...> for each failed one (XML-escaped).
 std::string junitXml(const std::vector<RuleResult>& results, const std::string& suiteName);
-std::string xmlEscape(const std::string& s);
 
 // "%.*g"-style formatting helper shared by the rule messages.
 std::string ruleFmt(const char* format, double v);

@@ -20,6 +20,7 @@
 
 #include "core/error.h"
 #include "core/units.h"
+#include "core/xml.h"
 #include "tagforge/version.h"
 
 namespace tagforge::geometry {
@@ -73,18 +74,6 @@ std::string svgClass(const std::string& layer) {
   std::string s;
   for (char c : layer) s += c == '_' ? '-' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
-}
-
-std::string xmlEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
 }
 
 struct Sheet {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/xml.h"
 
 namespace tagforge::report {
 
@@ -19,21 +20,7 @@ std::string fmtNum(double v, int precision) {
   return s;
 }
 
-std::string escapeXml(const std::string& s) {
-  std::string o;
-  o.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&#39;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
+std::string escapeXml(const std::string& s) { return xmlEscape(s); }
 
 namespace {
 std::string attrs(const SvgWriter::Attrs& a) {

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/xml.h"
 #include "design/rules.h"
 #include "design/steps.h"
 #include "support/near.h"
@@ -257,7 +258,7 @@ TEST(JunitXml, CountsAndEscaping) {
 }
 
 TEST(JunitEscape, ControlCharacters) {
-  EXPECT_EQ(xmlEscape("a\nb\x01"), "a&#10;b ");
+  EXPECT_EQ(tagforge::xmlEscape("a\nb\x01"), "a&#10;b ");
 }
 
 }  // namespace

@@ -274,7 +274,7 @@ TEST(ReportSlant, ProfileShowsBaselineRootsClustersAndTruth) {
   const Section s = slantProfileSection(in);
   EXPECT_EQ(figures(s), 1u);
   const std::string txt = allText(s);
-  for (const char* want : {"range FFT (baseline)", "Root-MUSIC roots, cluster 0", "FFT peaks", "true ranges of the &#39;1&#39; bits",
+  for (const char* want : {"range FFT (baseline)", "Root-MUSIC roots, cluster 0", "FFT peaks", "true ranges of the &apos;1&apos; bits",
                            "slant range (m)", "power (dBm)", "seed 3"})
     EXPECT_NE(txt.find(want), std::string::npos) << "missing \"" << want << "\"";
   const Table* tab = firstTable(s);

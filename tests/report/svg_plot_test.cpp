@@ -24,7 +24,7 @@ TEST(SvgPlot, FmtNumIsLocaleFreeAndNormalisesNegativeZero) {
   EXPECT_EQ(fmtNum(std::nan("")), "nan");
 }
 
-TEST(SvgPlot, EscapeXml) { EXPECT_EQ(escapeXml("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;"); }
+TEST(SvgPlot, EscapeXml) { EXPECT_EQ(escapeXml("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;"); }
 
 TEST(SvgPlot, NiceTicksCoverTheRangeWithOneTwoFiveSteps) {
   const auto t = niceTicks(0, 10, 5);
