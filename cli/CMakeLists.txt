@@ -11,5 +11,6 @@ add_executable(tagforge
   cmd_sar.cpp
   cmd_report.cpp
   cmd_simulate.cpp
-  input.cpp)
+  input.cpp
+  limits.cpp)
 target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design tagforge::readout tagforge::report CLI11::CLI11 tagforge::warnings)

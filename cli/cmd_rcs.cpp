@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "cli/input.h"
 #include "cli/json_out.h"
+#include "cli/limits.h"
 #include "core/log.h"
 #include "core/sha256.h"
 #include "em/po_solver.h"
@@ -38,6 +39,7 @@ Action registerRcs(CLI::App& app) {
     std::string input, output, freq, theta, phi = "0", pol = "VV,HH,VH,HV", method = "auto", units = "m";
     std::string bistaticTheta, bistaticPhi;
     double raysPerLambda = 10.0;
+    double maxRays = kDefaultMaxRays, maxFacets = kDefaultMaxFacets, maxDirections = kDefaultMaxDirections;  // [hardening] cli/limits.h
     int maxBounces = 10;
     int modulatorState = 0;
     bool noStructural = false;
@@ -63,6 +65,12 @@ Action registerRcs(CLI::App& app) {
   cmd->add_option("--max-bounces", o->maxBounces, "SBR bounce limit (default 10)")->check(CLI::Range(1, 50));
   cmd->add_option("--bistatic-theta", o->bistaticTheta, "Receiver theta in degrees (bistatic)");
   cmd->add_option("--bistatic-phi", o->bistaticPhi, "Receiver phi in degrees (bistatic)");
+  cmd->add_option("--max-rays", o->maxRays, "SBR: refuse a direction whose ray grid exceeds this (default 5e8)")
+      ->check(CLI::Range(1.0, 4e9));
+  cmd->add_option("--max-facets", o->maxFacets, "PO: refuse meshes that split into more facets (default 5e7)")
+      ->check(CLI::Range(1.0, 1e10));
+  cmd->add_option("--max-directions", o->maxDirections, "Refuse sweeps with more theta x phi directions (default 1e6)")
+      ->check(CLI::Range(1.0, 1e12));
   CLI::Option* unitsOpt = cmd->add_option("--units", o->units, "Length unit of an input mesh file: mm, cm, m, in (default m)");
   cmd->add_flag("--json", o->json, "Print the samples and a summary as one JSON object on stdout");
   return [o, unitsOpt]() {
@@ -75,6 +83,7 @@ Action registerRcs(CLI::App& app) {
     spec.phi = listFlag("--phi", o->phi, Quantity::Angle);
     for (double t : spec.theta)
       if (t < 0 || t > kPi + 1e-12) throw InputError("--theta", "", "theta must lie in [0, 180] deg");
+    checkDirectionCount(spec.theta.size(), spec.phi.size(), o->maxDirections);
     spec.pols.clear();
     size_t start = 0;
     for (size_t i = 0; i <= o->pol.size(); ++i)
@@ -106,6 +115,7 @@ Action registerRcs(CLI::App& app) {
     const double scale = unitsFlag("--units", defaultUnitsFor(o->input, o->units, unitsOpt->count() > 0));
     Input in = loadInput(o->input, scale);
     const double fmax = *std::max_element(freqs.begin(), freqs.end());
+    warnIfImplausiblyLarge(o->input, in.surface, fmax, o->raysPerLambda);
     const geometry::VaaTagParams* vaa = in.spec ? std::get_if<geometry::VaaTagParams>(&in.spec->shape) : nullptr;
     std::string method = o->method;
     if (method == "auto") method = vaa ? "vaa" : "sbr";
@@ -113,9 +123,12 @@ Action registerRcs(CLI::App& app) {
       throw InputError(o->input, "/type", "--method vaa needs a vaa_tag spec (the antenna mode comes from its pair table)");
     std::unique_ptr<Solver> structural, solver;
     if (method == "po") {
+      checkPoFacetCount(in.surface, 299792458.0 / fmax / 4, o->maxFacets);
       solver = std::make_unique<PoSolver>(in.surface, PoOptions{299792458.0 / fmax / 4, 0});
     } else {
-      structural = std::make_unique<SbrSolver>(in.surface, SbrOptions{o->raysPerLambda, o->maxBounces, 0});
+      auto sbr = std::make_unique<SbrSolver>(in.surface, SbrOptions{o->raysPerLambda, o->maxBounces, 0});
+      sbr->setMaxRays(o->maxRays);
+      structural = std::move(sbr);
       if (method == "vaa") {
         VaaOptions vo;
         vo.modulator_state = o->modulatorState;

@@ -47,6 +47,8 @@ Json loadJsonFile(const std::string& path) {
   } catch (const Json::parse_error& e) {
     throw InputError(path, "", std::string("invalid JSON at byte ") + std::to_string(e.byte) +
                                    ": " + e.what());
+  } catch (const Json::exception& e) {  // e.g. out_of_range 406: a number such as 1e999 overflows
+    throw InputError(path, "", std::string("invalid JSON: ") + e.what());
   }
 }
 

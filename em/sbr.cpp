@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 #include "core/parallel.h"
@@ -70,10 +71,16 @@ SbrSolver::Grid SbrSolver::launchGrid(const Direction& radar, double maxFreq_hz)
   // aligned with the extent are covered without a partial column of tubes.
   const double eu = std::max(umax - umin, 1e-12), ev = std::max(vmax - vmin, 1e-12);
   const double nuD = std::ceil(eu / target - 1e-9), nvD = std::ceil(ev / target - 1e-9);
-  if (nuD * nvD > 4.0e9)
-    throw InputError("", "", "the ray grid of " + std::to_string(static_cast<long long>(nuD)) + " x " +
-                                 std::to_string(static_cast<long long>(nvD)) +
-                                 " rays for one direction exceeds 4e9; lower the ray density or the frequency");
+  // The mask and cell list grow with the grid: refuse absurd grids before allocating them.
+  if (!(nuD * nvD <= std::min(maxRays_, 4.0e9))) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the ray grid of %.0f x %.0f = %.3g rays for one direction exceeds the limit of %.3g",
+                  nuD, nvD, nuD * nvD, std::min(maxRays_, 4.0e9));
+    throw InputError("--max-rays", "",
+                     std::string(buf) + " (" + std::to_string(mesh_.numTriangles()) +
+                         " triangles); lower --rays-per-lambda or the frequency, check the mesh units, or raise the limit "
+                         "with --max-rays (at most 4e9)");
+  }
   g.nu = std::max(1, static_cast<int>(nuD));
   g.nv = std::max(1, static_cast<int>(nvD));
   const double su = eu / g.nu, sv = ev / g.nv;

@@ -8,6 +8,7 @@
 // |-----------------|------|---------|-------------|
 // | rays_per_lambda | -    | 10      | [1, 100] at the highest frequency of the call |
 // | max_bounces     | -    | 10      | 1 .. 50 |
+// | max rays        | -    | 5e8     | setMaxRays: launch grid of one direction; larger grids are refused (InputError naming --max-rays), at most 4e9 |
 #include <memory>
 #include <vector>
 
@@ -31,6 +32,9 @@ class SbrSolver : public Solver {
                                 const std::vector<double>& freqs_hz, SolveStats* stats = nullptr) const override;
   std::string method() const override { return "sbr"; }
   const SbrOptions& options() const { return options_; }
+  // Rays of one direction's launch grid (its bounding rectangle) above which solve() refuses
+  // before allocating; the CLI's --max-rays.
+  void setMaxRays(double n) { maxRays_ = n; }
   const EmbreeScene& scene() const { return scene_; }
 
   // The launch grid of a direction (exposed for the raw-Embree baseline benchmark).
@@ -53,6 +57,7 @@ class SbrSolver : public Solver {
   std::vector<double> planeOffset_;  // n . v0 per triangle: the facet plane is n . x = offset
   Vec3 center_;
   double radius_ = 0.0;
+  double maxRays_ = 5e8;
 };
 
 }  // namespace tagforge::em

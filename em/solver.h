@@ -30,9 +30,10 @@ struct SolveStats {
 struct ChunkResults {
   std::vector<std::vector<Amplitudes>> amplitudes;  // [chunk][frequency]
   std::vector<SolveStats> stats;                    // [chunk]
-  ChunkResults(size_t chunks, size_t freqs) : amplitudes(chunks, std::vector<Amplitudes>(freqs)), stats(chunks) {}
+  size_t freqs;  // zero chunks (nothing launched, e.g. edge-on at grazing) still give one zero per frequency
+  ChunkResults(size_t chunks, size_t freqs_) : amplitudes(chunks, std::vector<Amplitudes>(freqs_)), stats(chunks), freqs(freqs_) {}
   std::vector<Amplitudes> reduce(SolveStats* total) const {
-    std::vector<Amplitudes> out(amplitudes.empty() ? 0 : amplitudes[0].size());
+    std::vector<Amplitudes> out(freqs);
     SolveStats sum;
     for (size_t c = 0; c < amplitudes.size(); ++c) {
       for (size_t f = 0; f < out.size(); ++f) out[f] += amplitudes[c][f];

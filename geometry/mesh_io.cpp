@@ -311,6 +311,10 @@ Mesh readMesh(const std::string& path, double metres_per_unit) {
   if (mesh.empty())
     throw InputError(path, "", "mesh file holds no triangles (all " + std::to_string(before) +
                                    " are degenerate)");
+  // Zero-area triangles only (collinear corners): nothing a solver could see.
+  if (!(mesh.area() > 0))
+    throw InputError(path, "", "mesh file holds no triangle with a non-zero area (all " + std::to_string(mesh.numTriangles()) +
+                                   " are degenerate)");
   // Drop part names that lost all their triangles (degenerate ones) and renumber.
   std::vector<size_t> count(mesh.partNames.size(), 0);
   for (uint32_t p : mesh.triPart) count[p]++;

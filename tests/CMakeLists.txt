@@ -83,3 +83,13 @@ tagforge_add_tests(tagforge_tests_readout
 
 # ---- [hardening] tests ----
 
+# Fuzz corpus replay (tests/fuzz/replay.cmake): fuzz_replay_<target>.
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay.cmake)
+tagforge_add_tests(tagforge_tests_hardening
+  LIBS tagforge::em tagforge::geometry
+  SOURCES
+    hardening/bad_input_test.cpp
+    hardening/determinism_test.cpp
+    hardening/robustness_test.cpp)
+target_compile_definitions(tagforge_tests_hardening PRIVATE TAGFORGE_CLI="$<TARGET_FILE:tagforge>")
+add_dependencies(tagforge_tests_hardening tagforge)
