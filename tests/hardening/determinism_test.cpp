@@ -67,6 +67,9 @@ TEST_F(Determinism, RcsPo) {
 
 TEST_F(Determinism, Design) {
   // The full design (SBR sweeps, CGAL solid, tradeoff): two runs, 2 threads and 1 thread.
+  // Under ASan/UBSan (scripts/sanitize.sh) the CGAL union and the SBR sweeps take minutes: the
+  // normal stage covers it (docs/hardening.md).
+  if (std::getenv("TAGFORGE_SANITIZED")) GTEST_SKIP() << "TAGFORGE_SANITIZED: design determinism runs in the normal build";
   // A small read region and payload keep it to seconds.
   std::string req = slurp(sourceDir() + "/examples/requirements_pass.json");
   for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{

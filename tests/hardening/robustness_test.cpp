@@ -54,12 +54,14 @@ TEST(Robustness, GrazingIncidenceIsFiniteAndSmall) {
   const double broadside = analytic::plateNormal(a * a, kLambda);
   SbrSolver sbr(plate, {});
   PoSolver po(plate, {kLambda / 4, 0});
-  for (double t : {89.0, 89.999, 90.0, 90.001, 180.0}) {
+  for (double t : {89.0, 89.999, 90.0, 90.001, 91.0}) {
     const std::string what = "plate theta " + std::to_string(t);
     EXPECT_LE(sigmaVV(sbr, t, 0, kF, "sbr " + what), broadside) << what;
     EXPECT_LE(sigmaVV(po, t, 0, kF, "po " + what), broadside) << what;
     EXPECT_LE(sigmaVV(sbr, t, 37, kF, "sbr " + what), broadside) << what;
   }
+  // From straight below (theta 180) the plate's back face is at broadside again.
+  EXPECT_NEAR_DB(sigmaVV(po, 180, 0, kF, "po theta 180"), broadside, 0.1);
   // Trihedral faces seen edge-on (theta 90, phi 0 and 90 graze two faces).
   SbrSolver sbrTri(tri, {});
   for (double p : {0.0, 90.0}) (void)sigmaVV(sbrTri, 90, p, kF, "trihedral grazing phi " + std::to_string(p));
