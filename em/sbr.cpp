@@ -124,10 +124,13 @@ SbrSolver::Grid SbrSolver::launchGrid(const Direction& radar, double maxFreq_hz)
       R.en[k][1] = -orient * du / len;
       R.en[k][2] = -(R.en[k][0] * pu[k] + R.en[k][1] * pv[k]);
     }
-    R.i0 = std::max(0, static_cast<int>(std::floor((std::min({pu[0], pu[1], pu[2]}) - margin - uc) / su)));
-    R.i1 = std::min(g.nu - 1, static_cast<int>(std::ceil((std::max({pu[0], pu[1], pu[2]}) + margin - uc) / su)));
-    R.j0 = std::max(0, static_cast<int>(std::floor((std::min({pv[0], pv[1], pv[2]}) - margin - vc) / sv)));
-    R.j1 = std::min(g.nv - 1, static_cast<int>(std::ceil((std::max({pv[0], pv[1], pv[2]}) + margin - vc) / sv)));
+    // Clamped in double before the cast: with a degenerate extent (edge-on, su or sv = 1e-12)
+    // the cell index of a far corner overflows int (UBSan float-cast-overflow).
+    auto cell = [](double x, int n) { return static_cast<int>(std::clamp(x, -1.0, static_cast<double>(n))); };
+    R.i0 = std::max(0, cell(std::floor((std::min({pu[0], pu[1], pu[2]}) - margin - uc) / su), g.nu));
+    R.i1 = std::min(g.nu - 1, cell(std::ceil((std::max({pu[0], pu[1], pu[2]}) + margin - uc) / su), g.nu));
+    R.j0 = std::max(0, cell(std::floor((std::min({pv[0], pv[1], pv[2]}) - margin - vc) / sv), g.nv));
+    R.j1 = std::min(g.nv - 1, cell(std::ceil((std::max({pv[0], pv[1], pv[2]}) + margin - vc) / sv), g.nv));
   }
   // Rows in bands, one band per task; cells are collected per band and joined in band order,
   // so the list (and the ray order) does not depend on the thread count.

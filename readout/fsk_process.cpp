@@ -59,7 +59,12 @@ struct FftBuf {
 // In-place plans, cached per (size, sign); FFTW planning is not thread-safe, execution is.
 fftw_plan inplacePlan(int n, int sign) {
   static std::mutex mutex;
-  static std::map<std::pair<int, int>, fftw_plan> plans;
+  // Destroyed at exit (LeakSanitizer reports plans the process drops without fftw_destroy_plan).
+  static struct Cache : std::map<std::pair<int, int>, fftw_plan> {
+    ~Cache() {
+      for (auto& kv : *this) fftw_destroy_plan(kv.second);
+    }
+  } plans;
   std::lock_guard<std::mutex> lock(mutex);
   auto it = plans.find({n, sign});
   if (it != plans.end()) return it->second;

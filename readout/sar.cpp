@@ -159,7 +159,8 @@ SarBox SarGridSpec::boxFor(const Eigen::Vector3d& tag) const {
     }
     b.lo[a] = lo[a] + (relative ? tag[a] : 0.0);
     b.step[a] = step[a];
-    b.n[a] = int(std::floor((hi[a] - lo[a]) / step[a] + 1e-9)) + 1;
+    // Clamped before the cast (a 1e18-cell axis overflowed int); callers refuse > 2e8 hypotheses.
+    b.n[a] = int(std::min(std::floor((hi[a] - lo[a]) / step[a] + 1e-9) + 1, 2e8 + 1));
   }
   return b;
 }
@@ -298,7 +299,7 @@ SarScenario parseSarScenario(const Json& j, const std::string& file) {
   }
   {
     const SarBox b = s.grid.boxFor(s.tags[0]);
-    if (double(b.size()) > 2e8) r.fail("grid", "more than 2e8 hypotheses");
+    if (double(b.n[0]) * b.n[1] * b.n[2] > 2e8) r.fail("grid", "more than 2e8 hypotheses");
   }
   const std::string search = r.string("search", "coarse_to_fine");
   if (search == "coarse_to_fine") s.coarse_to_fine = true;
@@ -343,7 +344,7 @@ SarGridSpec parseSarGridOption(const std::string& text) {
     g.step[a] = v[2];
   }
   const SarBox b = g.boxFor(Eigen::Vector3d::Zero());
-  if (double(b.size()) > 2e8) throw InputError("--grid", "", "more than 2e8 hypotheses");
+  if (double(b.n[0]) * b.n[1] * b.n[2] > 2e8) throw InputError("--grid", "", "more than 2e8 hypotheses");
   return g;
 }
 
