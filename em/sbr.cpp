@@ -76,7 +76,7 @@ SbrSolver::Grid SbrSolver::launchGrid(const Direction& radar, double maxFreq_hz)
     char buf[160];
     std::snprintf(buf, sizeof buf, "the ray grid of %.0f x %.0f = %.3g rays for one direction exceeds the limit of %.3g",
                   nuD, nvD, nuD * nvD, std::min(maxRays_, 4.0e9));
-    throw InputError("--max-rays", "",
+    throw InputError("", "",
                      std::string(buf) + " (" + std::to_string(mesh_.numTriangles()) +
                          " triangles); lower --rays-per-lambda or the frequency, check the mesh units, or raise the limit "
                          "with --max-rays (at most 4e9)");
