@@ -27,6 +27,6 @@ export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 # Shorter workloads for the few tests that honour it (docs/hardening.md).
 export TAGFORGE_SANITIZED=1
 # Slowest under the sanitizers (measured 90-195 s each, docs/hardening.md); they run in the normal stage.
-slow='^(Compare\.|Cli\.DesignWritesTheFolderAndPrintsTheChosenParameters$)'
+slow='^(Compare\.|Cli\.DesignWritesTheFolderAndPrintsTheChosenParameters$|Design\.MilliSignExample$)'
 ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE slow_sanitized -E "$slow" --timeout 600
 echo "sanitize: build $((built - start)) s, tests $(($(date +%s) - built)) s" >&2
