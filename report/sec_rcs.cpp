@@ -40,7 +40,8 @@ Section rcsMapSection(const em::RcsMap& map, const std::string& source, const st
   if (nf > 1) params += " (frequency " + std::to_string(fi + 1) + " of " + std::to_string(nf) + ")";
   params += "; input " + (m.input.empty() ? std::string("?") : m.input);
   if (!m.input_sha256.empty()) params += " (SHA-256 " + shortHash(m.input_sha256) + "...)";
-  params += ", tagforge " + m.tool_version + ", sweep wall time " + fmtNum(m.wall_time_s, 3) + " s; map " + source;
+  // No wall time: the same inputs must give the same report bytes (docs/hardening.md).
+  params += ", tagforge " + m.tool_version + "; map " + source;
   if (map.bistatic())
     params += "; bistatic, observer at theta_s " + fmtNum(*m.theta_s_deg, 4) + " deg, phi_s " + fmtNum(*m.phi_s_deg, 4) + " deg";
 

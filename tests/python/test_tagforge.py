@@ -7,7 +7,6 @@ outputs the module must reproduce: the same RCS map files, the same design, chec
 import json
 import math
 import os
-import re
 import subprocess
 import tempfile
 import unittest
@@ -294,9 +293,9 @@ class DesignTest(TempDirTest):
             with open(os.path.join(out, name), "rb") as fa, open(os.path.join(self.outdir, name), "rb") as fb:
                 a, b = fa.read(), fb.read()
             if name == "report.html":
-                # names its own folder; the design's wall time appears in a caption
-                a = re.sub(rb"\d+\.\d+ s;", b"T s;", a.replace(out.encode(), b"OUT"))
-                b = re.sub(rb"\d+\.\d+ s;", b"T s;", b.replace(self.outdir.encode(), b"OUT"))
+                # names its own folder
+                a = a.replace(out.encode(), b"OUT")
+                b = b.replace(self.outdir.encode(), b"OUT")
                 self.assertEqual(a, b, name)
             elif name in ("design.json", "tag_rcs.json", "cr_rcs.json") or name.startswith("s1_sweep" + os.sep) and name.endswith(".json"):
                 ja, jb = json.loads(a), json.loads(b)
