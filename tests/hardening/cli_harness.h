@@ -14,44 +14,27 @@
 #include <sstream>
 #include <string>
 
+#include "support/cli.h"
+
 namespace tagforge::hardening {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
-
-inline std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::RunResult;
+using test::slurp;
 
 inline std::string sourceDir() { return TAGFORGE_SOURCE_DIR; }
 
-class CliHarness : public ::testing::Test {
+class CliHarness : public test::TempDirTest {
  protected:
+  CliHarness() : TempDirTest("tagforge_hard_") {}
   void SetUp() override {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("tagforge_hard_" + std::to_string(rd()) + "_" + std::to_string(::getpid()));
+    TempDirTest::SetUp();
     fs::create_directories(dir_ / "io");
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // env: prefix such as "OMP_NUM_THREADS=1". stdout and stderr go outside the watched folder.
   RunResult run(const std::string& args, const std::string& env = "") const {
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    const std::string cmd = (env.empty() ? "" : env + " ") + std::string(TAGFORGE_CLI) + " " + args + " >" + o.string() +
-                            " 2>" + e.string() + " </dev/null";
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    return r;
+    return test::runCommand((env.empty() ? "" : env + " ") + std::string(TAGFORGE_CLI), args, dir_);
   }
   // Files live in dir_/io: the inputs, the earlier outputs and whatever a run writes.
   fs::path path(const std::string& name) const { return dir_ / "io" / name; }
@@ -86,8 +69,6 @@ class CliHarness : public ::testing::Test {
     }
     EXPECT_EQ(before.size(), after.size()) << "a failed run removed a file";
   }
-
-  fs::path dir_;
 };
 
 }  // namespace tagforge::hardening
