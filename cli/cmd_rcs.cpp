@@ -61,11 +61,13 @@ Action registerRcs(CLI::App& app) {
   cmd->add_option("--pol", o->pol, "Polarizations (receive, transmit): VV,HH,VH,HV");
   cmd->add_option("--method", o->method,
                   "auto (default: vaa for a vaa_tag spec, else sbr), sbr (multi-bounce), po (single bounce), "
-                  "vaa (Van Atta antenna mode + SBR structural mode)")
+                  "vaa (Van Atta antenna mode + matched structural mode: SBR of the metal, ports shorted, "
+                  "plus the elements' self term; docs/em-vaa.md)")
       ->check(CLI::IsMember({"auto", "sbr", "po", "vaa"}));
   cmd->add_option("--modulator-state", o->modulatorState, "Van Atta modulator state 0 or 1 (FSK switch)")
       ->check(CLI::Range(0, 1));
-  cmd->add_flag("--no-structural", o->noStructural, "Van Atta: antenna mode only, without the metal's SBR solution");
+  cmd->add_flag("--no-structural", o->noStructural, "Van Atta: antenna mode only, without the structural mode (the metal's SBR solution and "
+                "the short-to-matched self term)");
   cmd->add_option("--rays-per-lambda", o->raysPerLambda, "SBR ray density at the highest frequency (default 10)")
       ->check(CLI::Range(1.0, 100.0));
   cmd->add_option("--max-bounces", o->maxBounces, "SBR bounce limit (default 10)")->check(CLI::Range(1, 50));
@@ -175,6 +177,9 @@ Action registerRcs(CLI::App& app) {
                 {"method", method}, {"rays_per_lambda", o->raysPerLambda}, {"max_bounces", o->maxBounces},
                 {"modulator_state", o->modulatorState}, {"no_structural", o->noStructural},
                 {"sidecar_extra", m.extra}};
+    // The Van Atta structural mode became the matched one (SBR + short-to-matched self term):
+    // checkpoints of the older plain sum are not reused.
+    if (method == "vaa") key["vaa_structural"] = o->noStructural ? "off" : "matched";
     FileSweepOptions fo;
     fo.csv_path = o->output;
     fo.fingerprint = sha256Hex(key.dump());

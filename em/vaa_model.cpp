@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/error.h"
+#include "em/po.h"
+
 namespace tagforge::em {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -202,15 +205,30 @@ Complex VaaSolver::elementReflection(double freq_hz) const {
   return (z - z0) / (z + z0);
 }
 
-Complex VaaSolver::lineTransmission(size_t pair, double freq_hz) const {
+std::array<Complex, 2> VaaSolver::pairNetwork(size_t pair, double freq_hz) const {
+  // The pair's line (Z0, gamma, length L) with the modulator folded into its electrical length
+  // (insertion loss and phase of the state), as a symmetric 2-port between the two element ports,
+  // power waves referenced to the element impedance Z_A (Kurokawa): even mode = the half line
+  // open at the middle (Z0 coth(theta/2)), odd mode = shorted (Z0 tanh(theta/2));
+  // S11 = (G_e + G_o)/2, S21 = (G_e - G_o)/2 with G = (Z - Z_A*)/(Z + Z_A). Exact (all multiple
+  // reflections on the line), passive, and S11 = 0, S21 = exp(-theta) when Z_A = Z0.
   const double len = layout_.pairs.at(pair).line_length;
-  const Complex gamma(lineAttenuation(freq_hz), lineBeta(freq_hz));
-  const double g2 = std::norm(elementReflection(freq_hz));
   const int st = options_.modulator_state;
-  const double mod = std::pow(10.0, -options_.modulator_loss_db[static_cast<size_t>(st)] / 20.0);
-  const Complex modPhase = std::polar(1.0, -st * options_.modulator_phase_deg * kPi / 180.0);
-  return std::exp(-gamma * len) * (1.0 - g2) * mod * modPhase;
+  const double modLossNp = options_.modulator_loss_db[static_cast<size_t>(st)] * std::log(10.0) / 20.0;
+  const Complex theta = Complex(lineAttenuation(freq_hz), lineBeta(freq_hz)) * len +
+                        Complex(modLossNp, st * options_.modulator_phase_deg * kPi / 180.0);
+  const double z0 = layout_.params.line_impedance;
+  const Complex za = antennaImpedance(freq_hz), zac = std::conj(za);
+  const Complex ch = std::cosh(0.5 * theta), sh = std::sinh(0.5 * theta);
+  // Written without coth/tanh: no pole when theta/2 is a multiple of j pi (whole-lambda_g lines).
+  const Complex ge = (z0 * ch - zac * sh) / (z0 * ch + za * sh);
+  const Complex go = (z0 * sh - zac * ch) / (z0 * sh + za * ch);
+  return {0.5 * (ge + go), 0.5 * (ge - go)};
 }
+
+Complex VaaSolver::lineTransmission(size_t pair, double freq_hz) const { return pairNetwork(pair, freq_hz)[1]; }
+
+Complex VaaSolver::portReflection(size_t pair, double freq_hz) const { return pairNetwork(pair, freq_hz)[0]; }
 
 // ---------------------------------------------------------------- solve
 
@@ -225,6 +243,73 @@ std::array<double, 2> VaaSolver::worldPattern(const Direction& world, double fre
   return {pw.dot(thetaHat(world)), pw.dot(phiHat(world))};
 }
 
+Complex VaaSolver::antennaImpedance(double freq_hz) const {
+  const double z0 = layout_.params.line_impedance;
+  if (!options_.mismatch) return {z0, 0.0};
+  const Complex g = elementReflection(freq_hz);
+  return z0 * (1.0 + g) / (1.0 - g);
+}
+
+Complex VaaSolver::shortReflection(double freq_hz) const {
+  // Power-wave reflection of Z_L = 0 referenced to Z_A: (Z_L - Z_A*) / (Z_L + Z_A).
+  const Complex za = antennaImpedance(freq_hz);
+  return -std::conj(za) / za;
+}
+
+Complex VaaSolver::platePartBroadside(double freq_hz) const {
+  // The PO facet formula itself (em/po.h) on the board rectangle at the ground, lit and seen
+  // from the tag normal, both polarizations along y: the same convention as a PO structural solver.
+  const double zg = -layout_.params.substrate_thickness;
+  const Vec3 a(layout_.board_lo.x(), layout_.board_lo.y(), zg), b(layout_.board_hi.x(), layout_.board_lo.y(), zg),
+      c(layout_.board_hi.x(), layout_.board_hi.y(), zg), d(layout_.board_lo.x(), layout_.board_hi.y(), zg);
+  const Vec3 n = Vec3::UnitZ(), kInc = -Vec3::UnitZ(), e = Vec3::UnitY();
+  const double k = wavenumber(freq_hz);
+  return poFacetAmplitude(a, b, c, n, k, kInc, e, n, e) + poFacetAmplitude(a, c, d, n, k, kInc, e, n, e);
+}
+
+Complex VaaSolver::antennaPhase(double freq_hz) const {
+  if (options_.antenna_phase_deg) return std::polar(1.0, *options_.antenna_phase_deg * kPi / 180.0);
+  // Broadside absorption: -Gamma_sc A q = -|q| s_plate / |s_plate|, q = (p(0) . y)^2 the co-pol
+  // self-term pattern product at broadside (real, > 0 for the y-polarised patch).
+  const auto p0 = elementPattern({0.0, 0.0}, freq_hz);  // theta_hat = x, phi_hat = y at (0, 0)
+  const double q = p0[1] * p0[1];
+  TF_CHECK(q > 0);
+  const Complex sp = platePartBroadside(freq_hz);
+  TF_CHECK(std::abs(sp) > 0);
+  return (sp / std::abs(sp)) / shortReflection(freq_hz);
+}
+
+bool VaaSolver::modeSums(const Vec3& rr, const Vec3& ro, const Direction& radar, const Direction& obs, double f,
+                         ModeSums& m) const {
+  m.rx = worldPattern(radar, f);  // (theta, phi) components at the radar, world basis
+  m.tx = worldPattern(obs, f);    // at the observer
+  if (m.rx[0] == 0 && m.rx[1] == 0) return false;
+  if (m.tx[0] == 0 && m.tx[1] == 0) return false;
+  const double k = wavenumber(f);
+  std::vector<std::array<Complex, 2>> net(layout_.pairs.size());
+  for (size_t kp = 0; kp < net.size(); ++kp) net[kp] = pairNetwork(kp, f);
+  m.through = m.self = m.reflected = Complex(0.0, 0.0);
+  for (size_t e = 0; e < pos_.size(); ++e) {
+    const Vec3& xe = pos_[e];
+    const Vec3& xp = pos_[static_cast<size_t>(partner_[e])];
+    const auto& s = net[pairOf_[e]];
+    m.through += s[1] * std::exp(Complex(0.0, k * (rr.dot(xe) + ro.dot(xp))));
+    const Complex self = std::exp(Complex(0.0, k * (rr + ro).dot(xe)));
+    m.self += self;
+    m.reflected += s[0] * self;
+  }
+  return true;
+}
+
+Amplitudes VaaSolver::project(Complex c, const ModeSums& m) {
+  Amplitudes a;
+  a[Pol::VV] = c * m.tx[0] * m.rx[0];
+  a[Pol::HH] = c * m.tx[1] * m.rx[1];
+  a[Pol::VH] = c * m.tx[0] * m.rx[1];
+  a[Pol::HV] = c * m.tx[1] * m.rx[0];
+  return a;
+}
+
 std::vector<Amplitudes> VaaSolver::antennaMode(const Direction& radar, const std::optional<Direction>& observer,
                                                const std::vector<double>& freqs_hz) const {
   const Direction obs = observer.value_or(radar);
@@ -232,35 +317,27 @@ std::vector<Amplitudes> VaaSolver::antennaMode(const Direction& radar, const std
   std::vector<Amplitudes> out(freqs_hz.size());
   for (size_t fi = 0; fi < freqs_hz.size(); ++fi) {
     const double f = freqs_hz[fi];
-    const double k = wavenumber(f), lambda = kC0 / f;
-    const auto rx = worldPattern(radar, f);  // (theta, phi) components at the radar, world basis
-    const auto tx = worldPattern(obs, f);    // at the observer
-    if (rx[0] == 0 && rx[1] == 0) continue;
-    if (tx[0] == 0 && tx[1] == 0) continue;
-    std::vector<Complex> t(layout_.pairs.size());
-    for (size_t kp = 0; kp < t.size(); ++kp) t[kp] = lineTransmission(kp, f);
-    // Self term: the part of the received wave reflected at the element port (load seen by the
-    // antenna: Z0; Gamma_L = (Z0 - Z_in*)/(Z0 + Z_in)), re-radiated by the same element.
-    Complex gl(0.0, 0.0);
-    if (options_.mismatch) {
-      const Complex g = elementReflection(f);
-      const double z0 = layout_.params.line_impedance;
-      const Complex zin = z0 * (1.0 + g) / (1.0 - g);
-      gl = (z0 - std::conj(zin)) / (z0 + zin);
-    }
-    Complex sum(0.0, 0.0);
-    for (size_t e = 0; e < pos_.size(); ++e) {
-      const Vec3& xe = pos_[e];
-      const Vec3& xp = pos_[static_cast<size_t>(partner_[e])];
-      sum += t[pairOf_[e]] * std::exp(Complex(0.0, k * (rr.dot(xe) + ro.dot(xp))));
-      if (gl != Complex(0.0, 0.0)) sum += gl * std::exp(Complex(0.0, k * (rr + ro).dot(xe)));
-    }
-    const Complex c = lambda / std::sqrt(4 * kPi) * std::polar(1.0, options_.antenna_phase_deg * kPi / 180.0) * sum;
-    Amplitudes& a = out[fi];
-    a[Pol::VV] = c * tx[0] * rx[0];
-    a[Pol::HH] = c * tx[1] * rx[1];
-    a[Pol::VH] = c * tx[0] * rx[1];
-    a[Pol::HV] = c * tx[1] * rx[0];
+    ModeSums m;
+    if (!modeSums(rr, ro, radar, obs, f, m)) continue;
+    // Through terms (S21 of the pair network) and the self terms: the part of the received wave
+    // the pair network reflects back into the same port (S11), re-radiated by the same element.
+    const double lambda = kC0 / f;
+    out[fi] = project(lambda / std::sqrt(4 * kPi) * antennaPhase(f) * (m.through + m.reflected), m);
+  }
+  return out;
+}
+
+std::vector<Amplitudes> VaaSolver::shortToMatched(const Direction& radar, const std::optional<Direction>& observer,
+                                                  const std::vector<double>& freqs_hz) const {
+  const Direction obs = observer.value_or(radar);
+  const Vec3 rr = directionVector(radar), ro = directionVector(obs);
+  std::vector<Amplitudes> out(freqs_hz.size());
+  for (size_t fi = 0; fi < freqs_hz.size(); ++fi) {
+    const double f = freqs_hz[fi];
+    ModeSums m;
+    if (!modeSums(rr, ro, radar, obs, f, m)) continue;
+    const double lambda = kC0 / f;
+    out[fi] = project(-shortReflection(f) * lambda / std::sqrt(4 * kPi) * antennaPhase(f) * m.self, m);
   }
   return out;
 }
@@ -271,6 +348,10 @@ std::vector<Amplitudes> VaaSolver::solve(const Direction& radar, const std::opti
   if (structural_) {
     const auto st = structural_->solve(radar, observer, freqs_hz, stats);
     for (size_t i = 0; i < out.size(); ++i) out[i] += st[i];
+    if (options_.structural_shorted) {
+      const auto corr = shortToMatched(radar, observer, freqs_hz);
+      for (size_t i = 0; i < out.size(); ++i) out[i] += corr[i];
+    }
   }
   return out;
 }

@@ -7,9 +7,22 @@
 // Antenna mode (CONVENTIONS normalisation, sigma = |s|^2):
 //   s_pq = lambda / sqrt(4 pi) * sum_i T_{i->pi(i)}(f) (p_{pi(i)}(r_o) . u_p) (p_i(r_r) . e_q)
 //          * exp(j k (r_r . x_i + r_o . x_{pi(i)}))
-//        + lambda / sqrt(4 pi) * sum_i Gamma_L(f) (p_i(r_o) . u_p) (p_i(r_r) . e_q) exp(j k (r_r + r_o) . x_i)
+//        + lambda / sqrt(4 pi) * sum_i Gamma_L,i(f) (p_i(r_o) . u_p) (p_i(r_r) . e_q) exp(j k (r_r + r_o) . x_i)
 // p_i(r): element pattern vector (|p|^2 = gain), x_i element centre, pi(i) its partner,
-// T = line transmission (phase, loss, mismatch, modulator), Gamma_L the antenna-port reflection.
+// T = S21 and Gamma_L = S11 of the pair's line (phase, loss, modulator) as a 2-port between the
+// two element ports, power waves referenced to the element impedance (mismatch; exact, passive).
+// Both terms carry the antenna phase reference A(f) (below).
+//
+// Structural mode (antenna-scattering decomposition, Green 1963; Hansen, Proc. IEEE 77(5), 1989):
+// a structural solver of the metal (PEC PO/SBR of the mesh) is the array with its ports SHORTED.
+// With the self re-radiation s_self = lambda / sqrt(4 pi) A sum_i (p_i(r_o) . u_p)(p_i(r_r) . e_q)
+// exp(j k (r_r + r_o) . x_i) and the short's power-wave reflection Gamma_sc = -Z_A* / Z_A (-1 when
+// matched), the matched structural mode is s_struct - Gamma_sc s_self, and
+//   s_total = s_struct - Gamma_sc s_self + (through + Gamma_L self terms above).
+// A(f) is not free: a lossless matched array whose effective area fills the board absorbs the
+// broadside wave, so -Gamma_sc s_self(broadside) is anti-parallel to the PO plate part (the
+// board-sized ground at z = -h) there: A = -(s_plate / |s_plate|) / (-Gamma_sc) for the co-pol
+// (y) broadside pattern (|A| = 1). antenna_phase_deg overrides it.
 //
 // | option                 | unit | default | valid range |
 // |------------------------|------|---------|-------------|
@@ -26,7 +39,8 @@
 // | modulator_state        | -    | 0       | 0, 1 |
 // | modulator_phase_deg    | deg  | 180     | any (extra phase of state 1) |
 // | modulator_loss_db      | dB   | {0, 0}  | >= 0 per state |
-// | antenna_phase_deg      | deg  | 0       | any (reference phase of the antenna mode vs the structural mode; uncalibrated) |
+// | antenna_phase_deg      | deg  | unset   | any; unset = derived from the broadside absorption condition (above) |
+// | structural_shorted     | -    | true    | the structural solver models the ports shorted (PEC metal): add -Gamma_sc s_self |
 #include <array>
 #include <Eigen/Geometry>
 #include <map>
@@ -64,7 +78,13 @@ struct VaaOptions {
   int modulator_state = 0;
   double modulator_phase_deg = 180.0;
   std::array<double, 2> modulator_loss_db{0.0, 0.0};
-  double antenna_phase_deg = 0.0;
+  // Unset: the phase reference A(f) derived from the broadside absorption condition (docs/em-vaa.md).
+  // Set: A = exp(j antenna_phase_deg) at every frequency (the old free parameter; an override).
+  std::optional<double> antenna_phase_deg;
+  // true: the structural solver is the metal with the ports shorted (PEC PO/SBR of the mesh), and
+  // solve() adds the short-to-matched self term; false: it is added as given (already the
+  // matched structural mode, or a stand-in).
+  bool structural_shorted = true;
 };
 
 class VaaSolver : public Solver {
@@ -82,9 +102,20 @@ class VaaSolver : public Solver {
                                 const std::vector<double>& freqs_hz, SolveStats* stats = nullptr) const override;
   std::string method() const override { return "vaa"; }
 
-  // Antenna mode only (no structural part).
+  // Antenna mode only (no structural part): through + Gamma_L self terms.
   std::vector<Amplitudes> antennaMode(const Direction& radar, const std::optional<Direction>& observer,
                                       const std::vector<double>& freqs_hz) const;
+  // The short-to-matched correction -Gamma_sc s_self that solve() adds to a shorted structural mode.
+  std::vector<Amplitudes> shortToMatched(const Direction& radar, const std::optional<Direction>& observer,
+                                         const std::vector<double>& freqs_hz) const;
+  // Antenna phase reference A(f) (|A| = 1) shared by the through, Gamma_L and self terms.
+  Complex antennaPhase(double freq_hz) const;
+  // PO amplitude of the board-sized PEC plate at the ground (z = -h, tag frame) at broadside,
+  // co-pol along the patches' polarization (y): the plate part the phase condition refers to.
+  Complex platePartBroadside(double freq_hz) const;
+  // Power-wave reflection of a short at the element port, referenced to the element impedance:
+  // -Z_A* / Z_A (-1 when matched or mismatch off).
+  Complex shortReflection(double freq_hz) const;
 
   // ---- pieces of the model (exposed for tests and reports)
   const geometry::VaaLayout& layout() const { return layout_; }
@@ -106,8 +137,12 @@ class VaaSolver : public Solver {
   // Element port reflection (RLC fit) and load reflection used for the self term.
   Complex elementReflection(double freq_hz) const;
   double qFactor() const { return q_; }
-  // Through transmission of pair k's line (either direction), mismatch and modulator included.
+  // Pair k's line with the modulator as a 2-port between its element ports (power waves referenced
+  // to the element impedance): {S11, S21}. lineTransmission = S21 (either direction; the through
+  // term), portReflection = S11 (the self term's load reflection, Gamma_L).
+  std::array<Complex, 2> pairNetwork(size_t pair, double freq_hz) const;
   Complex lineTransmission(size_t pair, double freq_hz) const;
+  Complex portReflection(size_t pair, double freq_hz) const;
 
  private:
   geometry::VaaLayout layout_;
@@ -126,6 +161,16 @@ class VaaSolver : public Solver {
   double patternFactor(const Direction& d, double k) const;  // scalar amplitude factor (Cavity)
   double kjEpsEff(double freq_hz) const;
   std::array<double, 2> worldPattern(const Direction& world, double freq_hz) const;  // world basis
+  Complex antennaImpedance(double freq_hz) const;  // Z_A from the RLC fit (Z0 when mismatch off)
+  // Per frequency: the through and self sums (without lambda / sqrt(4 pi) and A) and the pattern
+  // projections at radar and observer; false when either pattern is zero (below the ground).
+  struct ModeSums {
+    Complex through, self, reflected;  // sum S21 e^{..}, sum e^{..}, sum S11 e^{..}
+    std::array<double, 2> rx, tx;
+  };
+  bool modeSums(const Vec3& rr, const Vec3& ro, const Direction& radar, const Direction& obs, double f,
+                ModeSums& out) const;
+  static Amplitudes project(Complex c, const ModeSums& m);
 };
 
 }  // namespace tagforge::em

@@ -85,12 +85,18 @@ CutGain cutGain(const VaaSolver& s, double ph_deg, Pol p, double lo, double hi, 
 }
 
 // Full 10 dB beamwidth of the monostatic response in a cut (deg), scanning out from broadside.
-double beamwidth10(const Solver& s, double ph_deg, Pol p) {
+// coarse > 0: scan in coarse steps, then refine the last coarse interval in `step`s (for slow
+// solvers; a dip narrower than `coarse` before the crossing is missed).
+double beamwidth10(const Solver& s, double ph_deg, Pol p, double step = 0.05, double coarse = 0.0) {
   const double peak = sigma(s, 0, ph_deg, p);
   double w = 0;
   for (double side : {ph_deg, ph_deg + 180}) {
     double th = 0;
-    while (th < 90 && sigma(s, th, side, p) >= 0.1 * peak) th += 0.05;
+    if (coarse > 0) {
+      while (th < 90 && sigma(s, th, side, p) >= 0.1 * peak) th += coarse;
+      th = std::max(0.0, th - coarse);
+    }
+    while (th < 90 && sigma(s, th, side, p) >= 0.1 * peak) th += step;
     w += th;
   }
   return w;
@@ -143,7 +149,9 @@ TEST(VaaHandCalc, TwoElementMonostaticAndBistatic) {
   const Complex t = std::exp(Complex(0, -s.lineBeta(kF0) * L.pairs[0].line_length));
   const Eigen::Vector2d a = L.elementCentre(0, 0), b = L.elementCentre(0, 1);
   const Vec3 x1(a.x(), a.y(), 0), x2(b.x(), b.y(), 0);
-  const double c = lambda / std::sqrt(4 * kPiT);
+  // The antenna phase reference A (|A| = 1, docs/em-vaa.md) multiplies the whole antenna mode.
+  const Complex c = lambda / std::sqrt(4 * kPiT) * s.antennaPhase(kF0);
+  EXPECT_NEAR(std::abs(s.antennaPhase(kF0)), 1.0, 1e-12);
   // Monostatic in the xz-plane (the isotropic element is y-polarised: H there), any angle.
   for (double th : {0.0, 20.0, 55.0}) {
     const Complex expect = c * g * 2.0 * t;
@@ -300,7 +308,7 @@ TEST(VaaMismatch, ResonantFit) {
 }
 
 // (5) Modulator: state 1 multiplies the antenna mode by -1 and its insertion loss; the
-// structural part is unchanged.
+// structural part (the given solver plus the short-to-matched self term) is unchanged.
 TEST(VaaModulator, StateOneFlipsSignWithInsertionLoss) {
   const Complex st(1e-3, -2e-3);
   const ConstSolver structural(st);
@@ -312,8 +320,12 @@ TEST(VaaModulator, StateOneFlipsSignWithInsertionLoss) {
   int checked = 0;
   for (auto [th, ph] : {std::pair{0.0, 0.0}, {30.0, 0.0}, {45.0, 90.0}, {25.0, 45.0}})
     for (Pol p : kAllPols) {
-      const Complex a0 = amp(s0, th, ph, p) - st;
-      const Complex a1 = amp(s1, th, ph, p) - st;
+      const Direction d{degToRad(th), degToRad(ph)};
+      const Complex c0 = s0.shortToMatched(d, std::nullopt, {kF0})[0][p];
+      const Complex c1 = s1.shortToMatched(d, std::nullopt, {kF0})[0][p];
+      EXPECT_EQ(c0, c1) << "the self term does not depend on the modulator state";
+      const Complex a0 = amp(s0, th, ph, p) - st - c0;
+      const Complex a1 = amp(s1, th, ph, p) - st - c1;
       if (std::abs(a0) < 1e-9) continue;
       ++checked;
       expectComplexNear(a1, -il * a0, 1e-9,
@@ -358,17 +370,28 @@ TEST(VaaPolarization, PrincipalCutsAndReciprocity) {
   EXPECT_EQ(sigma(s, 120, 0, Pol::HH), 0.0);
 }
 
-// The structural part is added coherently.
+// The structural part is added coherently: as given (structural_shorted = false), or, by default,
+// with the short-to-matched self term -Gamma_sc s_self.
 TEST(VaaStructural, AddedCoherently) {
   const Complex st(0.01, 0.02);
   const ConstSolver structural(st);
-  VaaSolver a(hawkeye()), b(hawkeye(), {}, &structural);
-  for (Pol p : kAllPols) expectComplexNear(amp(b, 20, 10, p), amp(a, 20, 10, p) + st, 1e-12, polName(p));
+  VaaOptions asGiven;
+  asGiven.structural_shorted = false;
+  VaaSolver a(hawkeye()), b(hawkeye(), asGiven, &structural), c(hawkeye(), {}, &structural);
+  const Direction d{degToRad(20), degToRad(10)};
+  const auto corr = c.shortToMatched(d, std::nullopt, {kF0})[0];
+  for (Pol p : kAllPols) {
+    expectComplexNear(amp(b, 20, 10, p), amp(a, 20, 10, p) + st, 1e-12, polName(p));
+    expectComplexNear(amp(c, 20, 10, p), amp(a, 20, 10, p) + st + corr[p], 1e-12, polName(p));
+  }
+  EXPECT_GT(std::abs(corr[Pol::HH]), 1e-3);
   EXPECT_EQ(b.method(), "vaa");
 }
 
-// Structural mode from PO of the tag's metal (ground at z = -h, patches and lines at z = 0),
-// added coherently: the Fig. 4 mean gain (same definition as above) and the broadside value.
+// (b), (c) Structural mode from PO of the tag's metal (ground at z = -h, patches and lines at
+// z = 0; ports shorted) plus the short-to-matched self term: the Fig. 4 mean gain (same definition
+// as above, |theta| 10..60 deg in both cuts, 0.5 deg steps here: 0.05 deg steps give 17.10 dB,
+// docs/em-vaa.md) and the 10 dB beamwidths (1 deg scan refined to 0.05 deg), next to the broadside values.
 TEST(VaaHawkeye, MeanGainWithPoStructuralMode) {
   const auto params = hawkeye();
   const PoSolver po(geometry::makeVaaTag(params), PoOptions{kC0 / kF0 / 8, 1});
@@ -377,12 +400,21 @@ TEST(VaaHawkeye, MeanGainWithPoStructuralMode) {
   const auto el = cutGain(s, 90, Pol::VV, 10, 60);
   const double mean = 0.5 * (az.meanDbRaw + el.meanDbRaw);
   const double plate = platePo(s.boardWidth(), s.boardHeight(), kF0, 0, 0);
-  std::cout << "[ VaaHawkeye ] with PO structural mode: azimuth " << az.meanDbRaw << " dB, elevation " << el.meanDbRaw
-            << " dB, mean " << mean << " dB; broadside total " << 10 * std::log10(sigma(s, 0, 0, Pol::HH))
-            << " dBsm, antenna mode " << 10 * std::log10(sigma(a, 0, 0, Pol::HH)) << " dBsm, structural "
+  const double bwAz = beamwidth10(s, 0, Pol::HH, 0.05, 1.0), bwEl = beamwidth10(s, 90, Pol::VV, 0.05, 1.0);
+  const double total = sigma(s, 0, 0, Pol::HH);
+  std::cout << "[ VaaHawkeye ] with PO structural mode (matched): azimuth " << az.meanDbRaw << " dB, elevation "
+            << el.meanDbRaw << " dB, mean " << mean << " dB; 10 dB beamwidths " << bwAz << " / " << bwEl
+            << " deg; broadside total " << 10 * std::log10(total) << " dBsm, antenna mode "
+            << 10 * std::log10(sigma(a, 0, 0, Pol::HH)) << " dBsm, PO (shorted) "
             << 10 * std::log10(sigma(po, 0, 0, Pol::HH)) << " dBsm, plate " << 10 * std::log10(plate) << " dBsm\n";
-  EXPECT_GE(mean, 14.0);
-  EXPECT_LE(mean, 20.0);
+  EXPECT_GE(mean, 14.0) << "azimuth " << az.meanDbRaw << " dB, elevation " << el.meanDbRaw << " dB";
+  EXPECT_LE(mean, 20.0) << "azimuth " << az.meanDbRaw << " dB, elevation " << el.meanDbRaw << " dB";
+  EXPECT_LT(total, plate);
+  // The broadside peak now includes the (matched) structural mode: the azimuth width stays near
+  // Hawkeye's 90 deg, the elevation width shrinks (the self term's grating lobe at 37.7 deg,
+  // docs/em-vaa.md) but the elevation cut stays the wider one, as measured.
+  EXPECT_NEAR(bwAz, 90.0, 20.0);
+  EXPECT_GT(bwEl, bwAz);
 }
 
 // The table in docs/em-vaa.md: Fig. 4 numbers against the ground-taper exponent q and the
@@ -463,4 +495,136 @@ TEST(VaaLines, KirschningJansenDispersionIsMonotonic) {
   // Without dispersion eps_eff is the same at every frequency.
   VaaSolver none(hawkeye());
   EXPECT_NEAR_REL(none.lineEpsEff(0.1e9), none.lineEpsEff(kF0), 1e-15);
+}
+
+// ---------------------------------------------------------------- structural mode (docs/em-vaa.md)
+
+namespace {
+// The board-sized PEC plate at the ground plane (z = -h) of the tag, normal +z.
+geometry::Mesh groundPlate(const VaaSolver& s) {
+  const auto& L = s.layout();
+  const double zg = -L.params.substrate_thickness;
+  geometry::Mesh m;
+  m.addConvexPolygon({Vec3(L.board_lo.x(), L.board_lo.y(), zg), Vec3(L.board_hi.x(), L.board_lo.y(), zg),
+                      Vec3(L.board_hi.x(), L.board_hi.y(), zg), Vec3(L.board_lo.x(), L.board_hi.y(), zg)},
+                     m.part("ground"));
+  return m;
+}
+double dB(double x) { return 10 * std::log10(x); }
+}  // namespace
+
+// The phase condition: the short-to-matched self term at broadside is -(N A_e / A_board) times the
+// PO plate part, and that plate part is what the PO solver gives for the ground plate (the
+// convention is the solver's, not a hand constant). Off the design frequency (mismatch on) the
+// condition still holds through Gamma_sc = -Z_A* / Z_A.
+TEST(VaaStructural, PhaseFromBroadsideAbsorption) {
+  for (auto [n, m] : {std::pair{1, 2}, {2, 2}, {4, 4}, {8, 2}}) {
+    const VaaSolver s(array(n, m));
+    const PoSolver plate(groundPlate(s), PoOptions{0.0, 1});
+    for (double f : {23.5e9, 24.125e9, 25.0e9}) {
+      SCOPED_TRACE(describe(s.layout().params, f));
+      const double lambda = kC0 / f;
+      const Complex po = plate.solve({0, 0}, std::nullopt, {f})[0][Pol::HH];
+      expectComplexNear(s.platePartBroadside(f), po, 1e-9, "plate part vs PoSolver of the ground plate");
+      const double a = s.layout().params.n * s.layout().params.m * s.elementBroadsideGain(f) * lambda * lambda /
+                       (4 * kPiT) / (s.boardWidth() * s.boardHeight());
+      EXPECT_GT(a, 0.1);
+      EXPECT_LT(a, 1.0);
+      for (auto [ph, pol] : {std::pair{0.0, Pol::HH}, {90.0, Pol::VV}}) {
+        const Complex corr = s.shortToMatched({0, degToRad(ph)}, std::nullopt, {f})[0][pol];
+        expectComplexNear(corr, -a * po, 1e-9, std::string("self term at broadside, ") + polName(pol));
+      }
+    }
+  }
+  // An element whose effective area fills the board (isotropic gain 4 pi A_board / (N lambda^2),
+  // no cap): the matched array over its ground plate absorbs the broadside wave completely.
+  VaaOptions o = ideal(1.0);
+  const VaaSolver probe(array(2, 2), o);
+  const double lambda = kC0 / kF0;
+  o.isotropic_gain = 4 * kPiT * probe.boardWidth() * probe.boardHeight() / (4 * lambda * lambda);
+  const VaaSolver filled(array(2, 2), o);
+  const PoSolver plate(groundPlate(filled), PoOptions{0.0, 1});
+  const Complex matched = plate.solve({0, 0}, std::nullopt, {kF0})[0][Pol::HH] +
+                          filled.shortToMatched({0, 0}, std::nullopt, {kF0})[0][Pol::HH];
+  EXPECT_LT(std::abs(matched), 1e-9 * std::abs(filled.platePartBroadside(kF0))) << "matched structural mode " << matched;
+  // The override replaces the derived reference.
+  VaaOptions ov;
+  ov.antenna_phase_deg = 30.0;
+  const VaaSolver fixed(array(2, 2), ov);
+  expectComplexNear(fixed.antennaPhase(kF0), std::polar(1.0, degToRad(30.0)), 1e-12, "antenna_phase_deg override");
+}
+
+// (a) With the PO structural mode of the tag's metal (makeVaaTag, ports shorted) and the
+// short-to-matched term, the broadside total never exceeds the board-sized plate, 23.5 - 25 GHz,
+// with and without line loss (the old coherent sum was 2 dB above it for Hawkeye).
+TEST(VaaStructural, BroadsideTotalBelowPlate) {
+  for (auto [n, m] : {std::pair{1, 2}, {2, 2}, {4, 4}, {8, 2}})
+    for (bool loss : {true, false}) {
+      VaaOptions o;
+      o.line_loss = loss;
+      const VaaTagParams p = array(n, m);
+      const VaaSolver probe(p, o);
+      const PoSolver po(geometry::makeVaaTag(probe.layout().params), PoOptions{kC0 / 25e9 / 6, 1});
+      const VaaSolver s(p, o, &po);
+      VaaOptions old = o;
+      old.structural_shorted = false;
+      old.antenna_phase_deg = 0.0;
+      const VaaSolver naive(p, old, &po);
+      for (double f : {23.5e9, 24.0e9, 24.125e9, 24.25e9, 25.0e9}) {
+        const double plate = platePo(s.boardWidth(), s.boardHeight(), f, 0, 0);
+        for (Pol pol : {Pol::HH, Pol::VV}) {
+          const double total = sigma(s, 0, pol == Pol::HH ? 0 : 90, pol, f);
+          EXPECT_LE(total, plate) << describe(p, f) << (loss ? " with" : " without") << " line loss, " << polName(pol)
+                                  << ": total " << dB(total) << " dBsm, plate " << dB(plate) << " dBsm";
+        }
+        if (f == kF0)
+          std::cout << "[ VaaStructural ] " << describe(p, f) << (loss ? ", line loss" : ", lossless")
+                    << ": broadside total " << dB(sigma(s, 0, 0, Pol::HH, f)) << " dBsm (old sum "
+                    << dB(sigma(naive, 0, 0, Pol::HH, f)) << "), antenna mode "
+                    << dB(std::norm(s.antennaMode({0, 0}, std::nullopt, {f})[0][Pol::HH])) << ", PO "
+                    << dB(sigma(po, 0, 0, Pol::HH, f)) << ", plate " << dB(plate) << " dBsm\n";
+      }
+    }
+}
+
+
+// The pair network (line + modulator between two mismatched element ports, power waves referenced
+// to the element impedance Z_A) against the ABCD cascade: S11 = (Z_in - Z_A*)/(Z_in + Z_A) with
+// Z_in = (A Z_A + B)/(C Z_A + D), S21 = 2 Re(Z_A) / (A Z_A + B + C Z_A^2 + D Z_A). Lossless: unitary;
+// matched (design frequency): S11 = 0, S21 = exp(-theta).
+TEST(VaaMismatch, PairNetworkIsTheExactPassiveTwoPort) {
+  for (bool loss : {true, false})
+    for (int state : {0, 1}) {
+      VaaOptions o;
+      o.line_loss = loss;
+      o.modulator_state = state;
+      o.modulator_loss_db = {0.0, loss ? 1.17 : 0.0};
+      const VaaSolver s(hawkeye(), o);
+      const double z0 = s.layout().params.line_impedance;
+      for (double f : {23.5e9, 24.0e9, kF0, 24.6e9, 25.0e9}) {
+        const Complex g = s.elementReflection(f);
+        const Complex za = z0 * (1.0 + g) / (1.0 - g);
+        for (size_t k = 0; k < s.layout().pairs.size(); ++k) {
+          SCOPED_TRACE("pair " + std::to_string(k) + " at " + std::to_string(f * 1e-9) + " GHz, state " +
+                       std::to_string(state) + (loss ? ", lossy" : ", lossless"));
+          const double modNp = o.modulator_loss_db[size_t(state)] * std::log(10.0) / 20;
+          const Complex th = Complex(s.lineAttenuation(f), s.lineBeta(f)) * s.layout().pairs[k].line_length +
+                             Complex(modNp, state * kPiT);
+          const Complex A = std::cosh(th), B = z0 * std::sinh(th), C = std::sinh(th) / z0, D = A;
+          const Complex zin = (A * za + B) / (C * za + D);
+          const auto net = s.pairNetwork(k, f);
+          // |S| <= 1: absolute tolerance (S11 is ~1e-17 at the design frequency).
+          const Complex s11 = (zin - std::conj(za)) / (zin + za), s21 = 2 * za.real() / (A * za + B + C * za * za + D * za);
+          EXPECT_LT(std::abs(net[0] - s11), 1e-9) << "S11 " << net[0] << " vs ABCD " << s11;
+          EXPECT_LT(std::abs(net[1] - s21), 1e-9) << "S21 " << net[1] << " vs ABCD " << s21;
+          const double power = std::norm(net[0]) + std::norm(net[1]);
+          if (loss) EXPECT_LT(power, 1.0);
+          else EXPECT_NEAR(power, 1.0, 1e-12);
+          if (f == kF0) {
+            EXPECT_LT(std::abs(net[0]), 1e-12);
+            expectComplexNear(net[1], std::exp(-th), 1e-12, "matched S21");
+          }
+        }
+      }
+    }
 }
