@@ -310,8 +310,8 @@ Amplitudes VaaSolver::project(Complex c, const ModeSums& m) {
   return a;
 }
 
-std::vector<Amplitudes> VaaSolver::antennaMode(const Direction& radar, const std::optional<Direction>& observer,
-                                               const std::vector<double>& freqs_hz) const {
+std::vector<Amplitudes> VaaSolver::terms(const Direction& radar, const std::optional<Direction>& observer,
+                                         const std::vector<double>& freqs_hz, bool antenna, bool selfTerm) const {
   const Direction obs = observer.value_or(radar);
   const Vec3 rr = directionVector(radar), ro = directionVector(obs);
   std::vector<Amplitudes> out(freqs_hz.size());
@@ -319,39 +319,33 @@ std::vector<Amplitudes> VaaSolver::antennaMode(const Direction& radar, const std
     const double f = freqs_hz[fi];
     ModeSums m;
     if (!modeSums(rr, ro, radar, obs, f, m)) continue;
-    // Through terms (S21 of the pair network) and the self terms: the part of the received wave
-    // the pair network reflects back into the same port (S11), re-radiated by the same element.
-    const double lambda = kC0 / f;
-    out[fi] = project(lambda / std::sqrt(4 * kPi) * antennaPhase(f) * (m.through + m.reflected), m);
+    // Antenna mode: the through terms (S21 of the pair network) and the part the pair network
+    // reflects back into the same port (S11), re-radiated by the same element. Short-to-matched
+    // term: -Gamma_sc times the plain self re-radiation.
+    Complex sum(0.0, 0.0);
+    if (antenna) sum += m.through + m.reflected;
+    if (selfTerm) sum -= shortReflection(f) * m.self;
+    out[fi] = project(kC0 / f / std::sqrt(4 * kPi) * antennaPhase(f) * sum, m);
   }
   return out;
+}
+
+std::vector<Amplitudes> VaaSolver::antennaMode(const Direction& radar, const std::optional<Direction>& observer,
+                                               const std::vector<double>& freqs_hz) const {
+  return terms(radar, observer, freqs_hz, true, false);
 }
 
 std::vector<Amplitudes> VaaSolver::shortToMatched(const Direction& radar, const std::optional<Direction>& observer,
                                                   const std::vector<double>& freqs_hz) const {
-  const Direction obs = observer.value_or(radar);
-  const Vec3 rr = directionVector(radar), ro = directionVector(obs);
-  std::vector<Amplitudes> out(freqs_hz.size());
-  for (size_t fi = 0; fi < freqs_hz.size(); ++fi) {
-    const double f = freqs_hz[fi];
-    ModeSums m;
-    if (!modeSums(rr, ro, radar, obs, f, m)) continue;
-    const double lambda = kC0 / f;
-    out[fi] = project(-shortReflection(f) * lambda / std::sqrt(4 * kPi) * antennaPhase(f) * m.self, m);
-  }
-  return out;
+  return terms(radar, observer, freqs_hz, false, true);
 }
 
 std::vector<Amplitudes> VaaSolver::solve(const Direction& radar, const std::optional<Direction>& observer,
                                          const std::vector<double>& freqs_hz, SolveStats* stats) const {
-  auto out = antennaMode(radar, observer, freqs_hz);
+  auto out = terms(radar, observer, freqs_hz, true, structural_ && options_.structural_shorted);
   if (structural_) {
     const auto st = structural_->solve(radar, observer, freqs_hz, stats);
     for (size_t i = 0; i < out.size(); ++i) out[i] += st[i];
-    if (options_.structural_shorted) {
-      const auto corr = shortToMatched(radar, observer, freqs_hz);
-      for (size_t i = 0; i < out.size(); ++i) out[i] += corr[i];
-    }
   }
   return out;
 }

@@ -1,8 +1,8 @@
 #pragma once
 // Van Atta array (VAA) scattering model: the antenna mode of a planar N x M array of inset-fed
 // patches whose centrosymmetric pairs are joined by microstrip lines (geometry/vaa_tag.h), plus an
-// optional structural mode (any other Solver, e.g. PO/SBR of the tag's metal mesh) added
-// coherently. Formulas, normalisation and the checks against Hawkeye: docs/em-vaa.md.
+// optional structural mode (any other Solver, e.g. PO/SBR of the tag's metal mesh, ports shorted)
+// turned into the matched one and added coherently (below). Formulas, normalisation and the checks against Hawkeye: docs/em-vaa.md.
 //
 // Antenna mode (CONVENTIONS normalisation, sigma = |s|^2):
 //   s_pq = lambda / sqrt(4 pi) * sum_i T_{i->pi(i)}(f) (p_{pi(i)}(r_o) . u_p) (p_i(r_r) . e_q)
@@ -21,7 +21,7 @@
 //   s_total = s_struct - Gamma_sc s_self + (through + Gamma_L self terms above).
 // A(f) is not free: a lossless matched array whose effective area fills the board absorbs the
 // broadside wave, so -Gamma_sc s_self(broadside) is anti-parallel to the PO plate part (the
-// board-sized ground at z = -h) there: A = -(s_plate / |s_plate|) / (-Gamma_sc) for the co-pol
+// board-sized ground at z = -h) there: A = (s_plate / |s_plate|) / Gamma_sc for the co-pol
 // (y) broadside pattern (|A| = 1). antenna_phase_deg overrides it.
 //
 // | option                 | unit | default | valid range |
@@ -134,7 +134,7 @@ class VaaSolver : public Solver {
   double lineAttenuation(double freq_hz) const;  // Np/m, dielectric + conductor (0 when line_loss off)
   double dielectricAttenuation(double freq_hz) const;
   double conductorAttenuation(double freq_hz) const;
-  // Element port reflection (RLC fit) and load reflection used for the self term.
+  // Element port reflection (RLC fit, referenced to Z0); it sets Z_A for the pair network.
   Complex elementReflection(double freq_hz) const;
   double qFactor() const { return q_; }
   // Pair k's line with the modulator as a 2-port between its element ports (power waves referenced
@@ -171,6 +171,9 @@ class VaaSolver : public Solver {
   bool modeSums(const Vec3& rr, const Vec3& ro, const Direction& radar, const Direction& obs, double f,
                 ModeSums& out) const;
   static Amplitudes project(Complex c, const ModeSums& m);
+  // The antenna mode and/or the short-to-matched self term, summed per frequency.
+  std::vector<Amplitudes> terms(const Direction& radar, const std::optional<Direction>& observer,
+                                const std::vector<double>& freqs_hz, bool antenna, bool selfTerm) const;
 };
 
 }  // namespace tagforge::em
