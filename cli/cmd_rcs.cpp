@@ -1,5 +1,6 @@
 // tagforge rcs INPUT --freq 79GHz[,...] --theta 0:90:1 --phi 0 [--pol VV,HH,VH,HV] [--method sbr|po]
-//   [--rays-per-lambda 10] [--max-bounces 10] [--bistatic-theta T --bistatic-phi P] [--units mm]
+//   [--rays-per-lambda 10] [--max-bounces 10] [--bistatic-theta T --bistatic-phi P]
+//   [--bistatic-mode reciprocal|one-way] [--units mm]
 //   -o map.csv [--checkpoint-chunk N] [--json]
 // Streams through a checkpoint map.csv.ckpt (em/sweep.h sweepToFile): killed and rerun with the
 // same arguments it resumes; under `mpirun -np N` (or `srun`) the directions are split across
@@ -42,7 +43,7 @@ std::vector<double> listFlag(const std::string& flag, const std::string& value, 
 Action registerRcs(CLI::App& app) {
   struct Opts {
     std::string input, output, freq, theta, phi = "0", pol = "VV,HH,VH,HV", method = "auto", units = "m";
-    std::string bistaticTheta, bistaticPhi;
+    std::string bistaticTheta, bistaticPhi, bistaticMode = "reciprocal";
     double raysPerLambda = 10.0;
     double maxRays = kDefaultMaxRays, maxFacets = kDefaultMaxFacets, maxDirections = kDefaultMaxDirections;  // [hardening] cli/limits.h
     int maxBounces = 10;
@@ -71,6 +72,10 @@ Action registerRcs(CLI::App& app) {
   cmd->add_option("--max-bounces", o->maxBounces, "SBR bounce limit (default 10)")->check(CLI::Range(1, 50));
   cmd->add_option("--bistatic-theta", o->bistaticTheta, "Receiver theta in degrees (bistatic)");
   cmd->add_option("--bistatic-phi", o->bistaticPhi, "Receiver phi in degrees (bistatic)");
+  cmd->add_option("--bistatic-mode", o->bistaticMode,
+                  "SBR bistatic estimator: reciprocal (default: mean of the traces launched from the radar and "
+                  "from the receiver, 2x rays) or one-way (the radar's trace alone)")
+      ->check(CLI::IsMember({"reciprocal", "one-way"}));
   cmd->add_option("--max-rays", o->maxRays, "SBR: refuse a direction whose ray grid exceeds this (default 5e8)")
       ->check(CLI::Range(1.0, 4e9));
   cmd->add_option("--max-facets", o->maxFacets, "PO: refuse meshes that split into more facets (default 5e7)")
@@ -140,7 +145,9 @@ Action registerRcs(CLI::App& app) {
       checkPoFacetCount(in.surface, 299792458.0 / fmax / 4, o->maxFacets);
       solver = std::make_unique<PoSolver>(in.surface, PoOptions{299792458.0 / fmax / 4, 0});
     } else {
-      auto sbr = std::make_unique<SbrSolver>(in.surface, SbrOptions{o->raysPerLambda, o->maxBounces, 0});
+      SbrOptions so{o->raysPerLambda, o->maxBounces, 0};
+      so.bistatic = o->bistaticMode == "one-way" ? BistaticMode::OneWay : BistaticMode::Reciprocal;
+      auto sbr = std::make_unique<SbrSolver>(in.surface, so);
       sbr->setMaxRays(o->maxRays);
       structural = std::move(sbr);
       if (method == "vaa") {
@@ -168,6 +175,7 @@ Action registerRcs(CLI::App& app) {
     m.rays_per_lambda = rays ? o->raysPerLambda : 0.0;
     m.max_bounces = rays ? o->maxBounces : 1;
     if (method == "vaa") m.extra["modulator_state"] = o->modulatorState;
+    if (rays && spec.observer) m.extra["bistatic_mode"] = o->bistaticMode;
     m.extra["triangles"] = in.surface.numTriangles();
     // What the results depend on (the grid is added by sweepToFile): a checkpoint of other
     // arguments or another input is not reused.

@@ -9,6 +9,10 @@
 //   with L = k_inc . p_1 + sum of segment lengths up to p_m - s_hat . p_m (phase reference: the
 //   tag-frame origin), which is the exact PO integral of the tube's parallelogram footprint.
 //   Then the ray reflects: d' = d - 2 (n.d) n, E' = 2 (n.E) n - E, a' = a - 2 (n.a) n.
+// Bistatic: on the first bounce the polarization factor is the mean of the above and the
+//   reversed one, [p_p . (n_e x (d x E_q)) + E_q . (n_e x (-s_hat x p_p))] / 2 (symmetric
+//   obliquity: single bounce exactly reciprocal), and by
+//   default solve() returns the reciprocal mean of the traces launched from both ends.
 #include "em/sbr.h"
 
 #include <omp.h>
@@ -38,6 +42,8 @@ struct Contribution {
   double alpha, beta, L;
 };
 }  // namespace
+
+const char* bistaticModeName(BistaticMode m) { return m == BistaticMode::OneWay ? "one-way" : "reciprocal"; }
 
 SbrSolver::SbrSolver(const geometry::Mesh& mesh, SbrOptions options)
     : mesh_(mesh), options_(options), scene_(mesh_) {
@@ -169,6 +175,26 @@ SbrSolver::Grid SbrSolver::launchGrid(const Direction& radar, double maxFreq_hz)
 
 std::vector<Amplitudes> SbrSolver::solve(const Direction& radar, const std::optional<Direction>& observer,
                                          const std::vector<double>& freqs, SolveStats* stats) const {
+  TF_CHECK(!freqs.empty());
+  if (!observer || options_.bistatic == BistaticMode::OneWay) return solveOneWay(radar, observer, freqs, stats);
+  // Reciprocal mean (docs/em.md, "Bistatic reciprocity"): the trace launched from the radar and
+  // the trace launched from the receiver, s_pq(i -> o) = (s_pq(i -> o) + s_qp(o -> i)) / 2. The
+  // V/H vectors of a direction are the same for transmit and receive, so reciprocity carries no
+  // sign: the co-pol terms pair with themselves, VH with HV.
+  const std::vector<Amplitudes> fwd = solveOneWay(radar, observer, freqs, stats);
+  const std::vector<Amplitudes> rev = solveOneWay(*observer, radar, freqs, stats);
+  std::vector<Amplitudes> out(freqs.size());
+  for (size_t f = 0; f < freqs.size(); ++f) {
+    out[f][Pol::VV] = 0.5 * (fwd[f][Pol::VV] + rev[f][Pol::VV]);
+    out[f][Pol::HH] = 0.5 * (fwd[f][Pol::HH] + rev[f][Pol::HH]);
+    out[f][Pol::VH] = 0.5 * (fwd[f][Pol::VH] + rev[f][Pol::HV]);
+    out[f][Pol::HV] = 0.5 * (fwd[f][Pol::HV] + rev[f][Pol::VH]);
+  }
+  return out;
+}
+
+std::vector<Amplitudes> SbrSolver::solveOneWay(const Direction& radar, const std::optional<Direction>& observer,
+                                               const std::vector<double>& freqs, SolveStats* stats) const {
   TF_CHECK(!freqs.empty());
   const double fmax = *std::max_element(freqs.begin(), freqs.end());
   const Grid g = launchGrid(radar, fmax);
@@ -347,6 +373,18 @@ std::vector<Amplitudes> SbrSolver::solve(const Direction& radar, const std::opti
             k.amp[1] = pH.dot(jH) * area;
             k.amp[2] = pV.dot(jH) * area;
             k.amp[3] = pH.dot(jV) * area;
+            if (bistatic && bounce == 1) {
+              // Symmetric obliquity on the first bounce: the mean of this polarization factor and
+              // the one of the reversed path (lit from s_hat by p, observed along -d with E), so
+              // that single bounce is exactly reciprocal. Not on later bounces: there the reverse
+              // of this path radiates from its other end, and the symmetric factor measured
+              // slightly worse (docs/em.md). Monostatic: the two factors are equal.
+              const Vec3 rV = ne.cross((-sHat).cross(pV)), rH = ne.cross((-sHat).cross(pH));
+              k.amp[0] = 0.5 * (k.amp[0] + s.eV.dot(rV) * area);
+              k.amp[1] = 0.5 * (k.amp[1] + s.eH.dot(rH) * area);
+              k.amp[2] = 0.5 * (k.amp[2] + s.eH.dot(rV) * area);
+              k.amp[3] = 0.5 * (k.amp[3] + s.eV.dot(rH) * area);
+            }
             k.alpha = 0.5 * w.dot(af);
             k.beta = 0.5 * w.dot(bf);
             k.L = L - sHat.dot(p);

@@ -8,6 +8,7 @@
 // |-----------------|------|---------|-------------|
 // | rays_per_lambda | -    | 10      | [1, 100] at the highest frequency of the call |
 // | max_bounces     | -    | 10      | 1 .. 50 |
+// | bistatic        | -    | Reciprocal | Reciprocal (mean of both traces) or OneWay |
 // | max rays        | -    | 5e8     | setMaxRays: launch grid of one direction; larger grids are refused (InputError naming --max-rays), at most 4e9 |
 #include <memory>
 #include <vector>
@@ -17,12 +18,19 @@
 
 namespace tagforge::em {
 
+// Bistatic requests (observer != radar): Reciprocal (default) returns the mean of the trace
+// launched from the radar and the reciprocal trace launched from the receiver (2 traces);
+// OneWay returns the trace launched from the radar alone. Monostatic requests trace once either way.
+enum class BistaticMode { Reciprocal, OneWay };
+const char* bistaticModeName(BistaticMode m);  // "reciprocal", "one-way"
+
 struct SbrOptions {
   double rays_per_lambda = 10.0;
   int max_bounces = 10;
   // Threads used inside one solve() (0: all OpenMP threads). Sweeps parallelise over directions
   // instead and set this to 1. Results do not depend on it (fixed chunking, ordered sums).
   int threads = 0;
+  BistaticMode bistatic = BistaticMode::Reciprocal;
 };
 
 class SbrSolver : public Solver {
@@ -50,6 +58,9 @@ class SbrSolver : public Solver {
   Grid launchGrid(const Direction& radar, double maxFreq_hz) const;
 
  private:
+  // One trace launched from radar, radiated toward observer (or back to the radar).
+  std::vector<Amplitudes> solveOneWay(const Direction& radar, const std::optional<Direction>& observer,
+                                      const std::vector<double>& freqs_hz, SolveStats* stats) const;
   geometry::Mesh mesh_;  // own copy: callers may pass temporaries
   SbrOptions options_;
   EmbreeScene scene_;

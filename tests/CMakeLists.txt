@@ -35,6 +35,8 @@ tagforge_add_tests(tagforge_tests_em
     em/po_test.cpp
     em/rcs_map_test.cpp
     em/sbr_test.cpp
+    em/ipo_reference.cpp
+    em/ipo_reciprocity_test.cpp
     em/cr_comparison_test.cpp
     em/po_solver_test.cpp
     em/fastmath_test.cpp

@@ -1,7 +1,12 @@
 // SBR against the closed forms of em/analytic.h on every canonical target.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "em/analytic.h"
 #include "em/sbr.h"
@@ -101,34 +106,102 @@ TEST(Sbr, SymmetricTrihedralMapIsSymmetricAboutPhi45) {
     }
 }
 
-// Disabled: the PEC-facet PO radiation used for every tube is not reciprocal off the monostatic
-// direction (its obliquity factor follows the incident, not the scattered, direction): measured
-// 0.1-0.35 dB co-pol and ~1.4 dB cross-pol asymmetry at 1-3 deg bistatic separation, unchanged
-// from 10 to 40 rays per wavelength, so it is the formulation, not the sampling. The [em] issue
-// stays open on this item (docs/em.md, "Known gaps").
-TEST(Sbr, DISABLED_BistaticReciprocity) {
-  // Near the trihedral's axis the bistatic triple-bounce return is strong (within a few dB of
-  // the peak), so the comparison is not made on a sidelobe.
+// Bistatic pairs near the trihedral's axis, where the bistatic triple-bounce return is strong
+// (within a few dB of the peak), so the comparison is not made on a sidelobe.
+namespace {
+struct ReciprocityCase {
+  Direction i, o;
+  double maxOneWayCoDb;  // documented bound on the one-way trace's co-pol defect
+};
+std::vector<ReciprocityCase> trihedralReciprocityCases() {
+  const double axis = std::acos(1 / std::sqrt(3.0));
+  // Separations 2.6, 3.2 and 6.0 deg; returns 0.7, 0.5 and 0.1 of the peak.
+  return {{{axis + degToRad(1.5), degToRad(45)}, {axis - degToRad(1), degToRad(46)}, 0.4},
+          {{axis - degToRad(2), degToRad(42)}, {axis + degToRad(1), degToRad(44)}, 0.4},
+          {{axis, degToRad(40)}, {axis + degToRad(1), degToRad(47)}, 1.6}};
+}
+double separationDeg(const ReciprocityCase& c) {
+  return radToDeg(std::acos(std::clamp(directionVector(c.i).dot(directionVector(c.o)), -1.0, 1.0)));
+}
+std::string describe(const ReciprocityCase& c, Pol p) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s i (%.4f, %.4f) o (%.4f, %.4f) deg, separation %.2f deg", polName(p), radToDeg(c.i.theta),
+                radToDeg(c.i.phi), radToDeg(c.o.theta), radToDeg(c.o.phi), separationDeg(c));
+  return buf;
+}
+// Reciprocity: s_pq(i -> o) = s_qp(o -> i) (CONVENTIONS basis, no sign: the V/H vectors of a
+// direction are the same for transmit and receive).
+constexpr std::pair<Pol, Pol> kReciprocalPairs[] = {
+    {Pol::VV, Pol::VV}, {Pol::HH, Pol::HH}, {Pol::VH, Pol::HV}, {Pol::HV, Pol::VH}};
+}  // namespace
+
+// The default (reciprocal-mean) estimator: 0.1 dB is the [em] issue's criterion. The mean is
+// reciprocal by construction once the V/H transposition is right (a wrong pairing of VH and HV
+// fails here); that it is also accurate is shown against PO-PO in ipo_reciprocity_test.cpp.
+TEST(Sbr, BistaticReciprocity) {
   const double a = 10 * kLambda;
   SbrSolver s(makeTrihedral({a, a, a, TrihedralFaces::Triangular}), {});
-  const double axis = std::acos(1 / std::sqrt(3.0));
   const double peak = analytic::triangularTrihedralPeak(a, kLambda);
-  const std::pair<Direction, Direction> cases[] = {
-      {{axis + degToRad(1.5), degToRad(45)}, {axis - degToRad(1), degToRad(46)}},
-      {{axis - degToRad(2), degToRad(42)}, {axis + degToRad(1), degToRad(44)}},
-      {{axis, degToRad(40)}, {axis + degToRad(1), degToRad(47)}}};
-  for (const auto& [i, o] : cases) {
-    const auto io = s.solve(i, o, {kFreq});
-    const auto oi = s.solve(o, i, {kFreq});
-    // Reciprocity: s_pq(i -> o) = s_qp(o -> i).
-    for (auto [p, q] : {std::pair{Pol::VV, Pol::VV}, std::pair{Pol::HH, Pol::HH}, std::pair{Pol::VH, Pol::HV}}) {
-      SCOPED_TRACE(std::string(polName(p)) + " i (" + std::to_string(radToDeg(i.theta)) + ", " +
-                   std::to_string(radToDeg(i.phi)) + ") o (" + std::to_string(radToDeg(o.theta)) + ", " +
-                   std::to_string(radToDeg(o.phi)) + ")");
-      if (std::norm(io[0][p]) < peak * 0.1) continue;  // only strong returns
+  int crossChecked = 0;
+  for (const auto& c : trihedralReciprocityCases()) {
+    const auto io = s.solve(c.i, c.o, {kFreq});
+    const auto oi = s.solve(c.o, c.i, {kFreq});
+    ASSERT_GT(std::norm(io[0][Pol::VV]), peak * 0.05) << "weak bistatic return: " << std::norm(io[0][Pol::VV]) << " vs peak " << peak;
+    for (auto [p, q] : kReciprocalPairs) {
+      SCOPED_TRACE(describe(c, p));
+      if (std::norm(io[0][p]) < peak * 1e-3) continue;  // only returns within 30 dB of the peak
+      if (p == Pol::VH || p == Pol::HV) ++crossChecked;
       EXPECT_NEAR_DB(std::norm(io[0][p]), std::norm(oi[0][q]), 0.1);
+      EXPECT_LT(std::abs(io[0][p] - oi[0][q]), 1e-3 * std::abs(io[0][p])) << "complex amplitudes differ";
     }
-    EXPECT_GT(std::norm(io[0][Pol::VV]), peak * 0.1) << "weak bistatic return: " << std::norm(io[0][Pol::VV]) << " vs peak " << peak;
+  }
+  EXPECT_GT(crossChecked, 0) << "no cross-pol return strong enough to compare";
+}
+
+// The one-way trace (BistaticMode::OneWay) is not reciprocal off the monostatic direction
+// (docs/em.md, "Bistatic reciprocity"): this measures its defect and holds it to the documented
+// bound: co-pol <= 0.4 dB at 2.6-3.2 deg separation (measured 0.10-0.30 dB), <= 1.6 dB at 6 deg
+// (measured 1.1-1.4 dB, 10 dB below the peak); cross-pol <= 8 dB where within 30 dB of the peak.
+TEST(Sbr, BistaticOneWayReciprocityDefect) {
+  const double a = 10 * kLambda;
+  SbrOptions o;
+  o.bistatic = BistaticMode::OneWay;
+  SbrSolver s(makeTrihedral({a, a, a, TrihedralFaces::Triangular}), o);
+  const double peak = analytic::triangularTrihedralPeak(a, kLambda);
+  double worstCross = 0;
+  for (const auto& c : trihedralReciprocityCases()) {
+    const auto io = s.solve(c.i, c.o, {kFreq});
+    const auto oi = s.solve(c.o, c.i, {kFreq});
+    for (auto [p, q] : kReciprocalPairs) {
+      if (std::norm(io[0][p]) < peak * 1e-3) continue;
+      const double d = 10 * std::log10(std::norm(io[0][p]) / std::norm(oi[0][q]));
+      std::printf("one-way defect %s: %+.3f dB (|s|^2 %.4g of the peak)\n", describe(c, p).c_str(), d, std::norm(io[0][p]) / peak);
+      if (p == Pol::VV || p == Pol::HH)
+        EXPECT_LE(std::abs(d), c.maxOneWayCoDb) << describe(c, p);
+      else
+        worstCross = std::max(worstCross, std::abs(d));
+    }
+  }
+  // Cross-pol 27 dB below the peak (the 6 deg case only): measured 6.0 dB.
+  EXPECT_LE(worstCross, 8.0);
+}
+
+// Single bounce with the symmetric obliquity is exactly reciprocal: on a plate whose projection
+// the launch grid tiles exactly (both directions in the xz-plane), the tube sum is the exact PO
+// integral of the plate for either launch direction, so forward and reverse one-way traces agree
+// to rounding. (With the incident-side obliquity alone HH would differ by cos(20)/cos(24).)
+TEST(Sbr, BistaticSingleBounceOneWayIsReciprocal) {
+  const double a = 10.3 * kLambda;
+  SbrOptions o;
+  o.bistatic = BistaticMode::OneWay;
+  SbrSolver s(makePlate({a, a}), o);
+  const Direction i{degToRad(20), 0.0}, r{degToRad(24), degToRad(180)};
+  const auto io = s.solve(i, r, {kFreq});
+  const auto oi = s.solve(r, i, {kFreq});
+  for (auto [p, q] : {std::pair{Pol::VV, Pol::VV}, std::pair{Pol::HH, Pol::HH}}) {
+    SCOPED_TRACE(polName(p));
+    EXPECT_GT(std::norm(io[0][p]), 1e-3 * analytic::plateNormal(a * a, kLambda));
+    EXPECT_LT(std::abs(io[0][p] - oi[0][q]), 1e-9 * std::abs(io[0][p])) << io[0][p] << " vs " << oi[0][q];
   }
 }
 
