@@ -152,7 +152,7 @@ TEST(Sbr, BistaticReciprocity) {
       if (std::norm(io[0][p]) < peak * 1e-3) continue;  // only returns within 30 dB of the peak
       if (p == Pol::VH || p == Pol::HV) ++crossChecked;
       EXPECT_NEAR_DB(std::norm(io[0][p]), std::norm(oi[0][q]), 0.1);
-      EXPECT_LT(std::abs(io[0][p] - oi[0][q]), 1e-3 * std::abs(io[0][p])) << "complex amplitudes differ";
+      EXPECT_LT(std::abs(io[0][p] - oi[0][q]), 1e-3 * std::abs(io[0][p])) << "complex amplitudes differ: " << io[0][p] << " vs " << oi[0][q];
     }
   }
   EXPECT_GT(crossChecked, 0) << "no cross-pol return strong enough to compare";
