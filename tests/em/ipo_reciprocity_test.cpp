@@ -68,7 +68,7 @@ TEST(IpoReference, SamplingConvergence) {
   }
 }
 
-// Bistatic pairs against PO-PO. What the numbers support (docs/em.md, "Bistatic reciprocity"):
+// Bistatic pairs against PO-PO (the table in docs/em.md is this test's output). What the numbers support (docs/em.md, "Bistatic reciprocity"):
 //  * PO-PO is reciprocal to <= 0.012 dB (asserted <= 0.05 dB): reciprocity is the right demand;
 //  * the one-way trace's defect out of the principal plane (0.11 dB) is far above the
 //    reference's (asserted >= 3x);
@@ -100,10 +100,18 @@ TEST(SbrBistatic, DihedralAgainstPoPo) {
       char line[256];
       std::snprintf(line, sizeof line, "(%.1f %.1f -> %.1f %.1f) %s | %.3f | %+.3f | %+.3f | %+.3f | %+.3f | %+.3f", c.ti, c.pi, c.to,
                     c.po, polName(q), 10 * std::log10(std::norm(ref)), defRef, eF, eR, defOne, eM);
-      std::printf("%s\n", line);
+      std::printf("%s | phase(ref io / ref oi^T) %+.2f deg, phase(fwd / rev^T) %+.2f deg\n", line,
+                  radToDeg(std::arg(refIO.total[q] / refOI.total[t])), radToDeg(std::arg(fwd[0][q] / rev[0][t])));
       SCOPED_TRACE(line);
       // The estimator is the mean of the forward trace and the transposed reverse trace.
       EXPECT_LE(std::abs(mean[0][q] - 0.5 * (fwd[0][q] + rev[0][t])), 1e-12 * std::abs(mean[0][q]) + 1e-300);
+      if (q == Pol::VH || q == Pol::HV) {
+        // Reciprocity in the CONVENTIONS basis carries no sign on the cross-pol terms: PO-PO's
+        // s_VH(i -> o) and s_HV(o -> i) agree in phase (measured within 5.3 deg; a sign would
+        // show as 180 deg), and so do the one-way traces (measured within 44 deg).
+        EXPECT_LT(std::abs(std::arg(refIO.total[q] / refOI.total[t])), degToRad(20));
+        EXPECT_LT(std::abs(std::arg(fwd[0][q] / rev[0][t])), degToRad(90));
+      }
       if (std::norm(ref) < 0.01 * peak) continue;
       worstRefDefect = std::max(worstRefDefect, std::abs(defRef));
       worstOneWayDefect = std::max(worstOneWayDefect, std::abs(defOne));
