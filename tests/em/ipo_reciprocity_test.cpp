@@ -26,10 +26,11 @@ double dB(Complex x, Complex ref) { return 10 * std::log10(std::norm(x) / std::n
 struct Pair {
   double ti, pi, to, po;  // deg
 };
-// In the principal plane (1, 2, 5 deg) and out of it; none on the dihedral's specular cone
-// (phi_o = -phi_i, theta_o = theta_i), where the mirror y -> -y makes the one-way trace
-// reciprocal by symmetry.
-const Pair kPairs[] = {{45.5, 0, 44.5, 0}, {46, 0, 44, 0}, {47.5, 0, 42.5, 0}, {46, 2, 44.5, -1}, {43.5, 1.5, 45.5, 0.5}};
+// In the principal plane (1-5 deg) and out of it. None is mapped onto its own reverse by a
+// symmetry of the dihedral (which would make the one-way trace reciprocal by symmetry): not
+// symmetric about theta = 45 deg in the principal plane (the x <-> z mirror maps theta to
+// 90 - theta), not on the specular cone phi_o = -phi_i, theta_o = theta_i (the y mirror).
+const Pair kPairs[] = {{45.8, 0, 43, 0}, {46, 0, 45, 0}, {48, 0, 44, 0}, {44, 0, 41, 0}, {46, 2, 44.5, -1}, {43.5, 1.5, 45.5, 0.5}};
 }  // namespace
 
 // Normalisation and physics of the reference: at 45 deg the PO-PO double bounce lies below the
@@ -68,14 +69,17 @@ TEST(IpoReference, SamplingConvergence) {
   }
 }
 
-// Bistatic pairs against PO-PO (the table in docs/em.md is this test's output). What the numbers support (docs/em.md, "Bistatic reciprocity"):
-//  * PO-PO is reciprocal to <= 0.012 dB (asserted <= 0.05 dB): reciprocity is the right demand;
-//  * the one-way trace's defect out of the principal plane (0.11 dB) is far above the
-//    reference's (asserted >= 3x);
-//  * every SBR estimator differs from PO-PO by 0.2 .. 1.4 dB (the diffraction deficit above),
-//    far more than the defect, so the reference cannot rank the mean against the one-way
-//    traces at the 0.1 dB level: asserted is only that the mean stays within 1.5 dB of PO-PO
-//    where the return is within 20 dB of the monostatic peak.
+// Bistatic pairs against PO-PO (the table in docs/em.md is this test's output). What the numbers
+// support, for co-pol returns within 10 dB of the monostatic peak (docs/em.md, "Bistatic
+// reciprocity"):
+//  * PO-PO's own reciprocity defect is <= 0.13 dB (asserted <= 0.15 dB), the one-way trace's up
+//    to 0.9 dB (asserted >= 3x PO-PO's worst);
+//  * the reciprocal mean is within 0.78 dB of PO-PO (asserted 1.0 dB), RMS 0.44 dB against 0.52
+//    and 0.45 dB for the two one-way traces (asserted: the mean's RMS error is no larger than the
+//    better one-way trace's + 0.05 dB); the common part of the error is PO-PO's diffraction
+//    deficit (0.9 dB at the 45 deg peak), which GO-PO SBR does not have.
+// Near the bistatic pattern's nulls (the 48 -> 44 deg pair, 20 dB below the peak) every SBR
+// estimator is off by several dB; those rows are printed, not asserted.
 TEST(SbrBistatic, DihedralAgainstPoPo) {
   const Mesh m = makeDihedral({kA, kB});
   SbrOptions oneWay;
@@ -83,7 +87,8 @@ TEST(SbrBistatic, DihedralAgainstPoPo) {
   SbrSolver sbr1(m, oneWay), sbrR(m, {});
   const reference::DihedralIpo p{kA, kB, kFreq, 16};
   const double peak = analytic::dihedralPeak(kA, kB, kLambda);
-  double worstRefDefect = 0, worstOneWayDefect = 0;
+  double worstRefDefect = 0, worstOneWayDefect = 0, sumF = 0, sumR = 0, sumM = 0;
+  int rows = 0;
   std::printf("pair (theta_i phi_i -> theta_o phi_o) pol | PO-PO |s|^2 dBsm | PO-PO defect | SBR fwd - ref | SBR rev^T - ref | "
               "one-way defect | mean - ref (dB)\n");
   for (const Pair& c : kPairs) {
@@ -112,13 +117,22 @@ TEST(SbrBistatic, DihedralAgainstPoPo) {
         EXPECT_LT(std::abs(std::arg(refIO.total[q] / refOI.total[t])), degToRad(20));
         EXPECT_LT(std::abs(std::arg(fwd[0][q] / rev[0][t])), degToRad(90));
       }
-      if (std::norm(ref) < 0.01 * peak) continue;
+      if (std::norm(ref) < 0.1 * peak || q == Pol::VH || q == Pol::HV) continue;
       worstRefDefect = std::max(worstRefDefect, std::abs(defRef));
       worstOneWayDefect = std::max(worstOneWayDefect, std::abs(defOne));
-      EXPECT_LE(std::abs(defRef), 0.05);
-      EXPECT_LE(std::abs(eM), 1.5);
+      sumF += eF * eF;
+      sumR += eR * eR;
+      sumM += eM * eM;
+      ++rows;
+      EXPECT_LE(std::abs(defRef), 0.15);
+      EXPECT_LE(std::abs(eM), 1.0);
     }
   }
-  std::printf("worst defect (returns within 20 dB of the peak): PO-PO %.4f dB, one-way SBR %.4f dB\n", worstRefDefect, worstOneWayDefect);
+  ASSERT_GT(rows, 0);
+  const double rmsF = std::sqrt(sumF / rows), rmsR = std::sqrt(sumR / rows), rmsM = std::sqrt(sumM / rows);
+  std::printf("co-pol within 10 dB of the peak (%d rows): worst defect PO-PO %.4f dB, one-way SBR %.4f dB; "
+              "RMS error vs PO-PO: one-way i->o %.3f dB, one-way o->i %.3f dB, mean %.3f dB\n",
+              rows, worstRefDefect, worstOneWayDefect, rmsF, rmsR, rmsM);
   EXPECT_GE(worstOneWayDefect, 3 * worstRefDefect);
+  EXPECT_LE(rmsM, std::min(rmsF, rmsR) + 0.05);
 }
