@@ -11,8 +11,8 @@
 //   Then the ray reflects: d' = d - 2 (n.d) n, E' = 2 (n.E) n - E, a' = a - 2 (n.a) n.
 // Bistatic: on the first bounce the polarization factor is the mean of the above and the
 //   reversed one, [p_p . (n_e x (d x E_q)) + E_q . (n_e x (-s_hat x p_p))] / 2 (symmetric
-//   obliquity: single bounce exactly reciprocal), and by
-//   default solve() returns the reciprocal mean of the traces launched from both ends.
+//   obliquity: single bounce exactly reciprocal), and by default solve() returns the
+//   reciprocal mean of the traces launched from both ends (SbrOptions::bistatic).
 #include "em/sbr.h"
 
 #include <omp.h>
@@ -42,8 +42,6 @@ struct Contribution {
   double alpha, beta, L;
 };
 }  // namespace
-
-const char* bistaticModeName(BistaticMode m) { return m == BistaticMode::OneWay ? "one-way" : "reciprocal"; }
 
 SbrSolver::SbrSolver(const geometry::Mesh& mesh, SbrOptions options)
     : mesh_(mesh), options_(options), scene_(mesh_) {
@@ -376,9 +374,9 @@ std::vector<Amplitudes> SbrSolver::solveOneWay(const Direction& radar, const std
             if (bistatic && bounce == 1) {
               // Symmetric obliquity on the first bounce: the mean of this polarization factor and
               // the one of the reversed path (lit from s_hat by p, observed along -d with E), so
-              // that single bounce is exactly reciprocal. Not on later bounces: there the reverse
-              // of this path radiates from its other end, and the symmetric factor measured
-              // slightly worse (docs/em.md). Monostatic: the two factors are equal.
+              // that single bounce is exactly reciprocal. Not on later bounces: there the one-sided
+              // factor is the PO of the field arriving from the previous bounce (as in PO-PO), and
+              // the symmetric one measured no better (docs/em.md). Monostatic: the two are equal.
               const Vec3 rV = ne.cross((-sHat).cross(pV)), rH = ne.cross((-sHat).cross(pH));
               k.amp[0] = 0.5 * (k.amp[0] + s.eV.dot(rV) * area);
               k.amp[1] = 0.5 * (k.amp[1] + s.eH.dot(rH) * area);

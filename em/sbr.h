@@ -22,7 +22,6 @@ namespace tagforge::em {
 // launched from the radar and the reciprocal trace launched from the receiver (2 traces);
 // OneWay returns the trace launched from the radar alone. Monostatic requests trace once either way.
 enum class BistaticMode { Reciprocal, OneWay };
-const char* bistaticModeName(BistaticMode m);  // "reciprocal", "one-way"
 
 struct SbrOptions {
   double rays_per_lambda = 10.0;
