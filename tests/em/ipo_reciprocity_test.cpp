@@ -2,8 +2,11 @@
 // on a 90-degree dihedral (tests/em/ipo_reference.h; docs/em.md, "Bistatic reciprocity").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <utility>
 
 #include "em/analytic.h"
 #include "em/sbr.h"
@@ -26,7 +29,7 @@ double dB(Complex x, Complex ref) { return 10 * std::log10(std::norm(x) / std::n
 struct Pair {
   double ti, pi, to, po;  // deg
 };
-// In the principal plane (1-5 deg) and out of it. None is mapped onto its own reverse by a
+// In the principal plane (1-4 deg separation) and out of it (2.1-2.6 deg). None is mapped onto its own reverse by a
 // symmetry of the dihedral (which would make the one-way trace reciprocal by symmetry): not
 // symmetric about theta = 45 deg in the principal plane (the x <-> z mirror maps theta to
 // 90 - theta), not on the specular cone phi_o = -phi_i, theta_o = theta_i (the y mirror).
