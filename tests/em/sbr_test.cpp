@@ -115,7 +115,7 @@ struct ReciprocityCase {
 };
 std::vector<ReciprocityCase> trihedralReciprocityCases() {
   const double axis = std::acos(1 / std::sqrt(3.0));
-  // Separations 2.6, 3.2 and 6.0 deg; returns 0.7, 0.5 and 0.1 of the peak.
+  // Separations 2.6, 3.4 and 5.8 deg; returns 0.7, 0.5 and 0.1 of the peak.
   return {{{axis + degToRad(1.5), degToRad(45)}, {axis - degToRad(1), degToRad(46)}, 0.4},
           {{axis - degToRad(2), degToRad(42)}, {axis + degToRad(1), degToRad(44)}, 0.4},
           {{axis, degToRad(40)}, {axis + degToRad(1), degToRad(47)}, 1.6}};
@@ -160,7 +160,7 @@ TEST(Sbr, BistaticReciprocity) {
 
 // The one-way trace (BistaticMode::OneWay) is not reciprocal off the monostatic direction
 // (docs/em.md, "Bistatic reciprocity"): this measures its defect and holds it to the documented
-// bound: co-pol <= 0.4 dB at 2.6-3.2 deg separation (measured 0.10-0.30 dB), <= 1.6 dB at 6 deg
+// bound: co-pol <= 0.4 dB at 2.6-3.4 deg separation (measured 0.10-0.30 dB), <= 1.6 dB at 5.8 deg
 // (measured 1.1-1.4 dB, 10 dB below the peak); cross-pol <= 8 dB where within 30 dB of the peak.
 TEST(Sbr, BistaticOneWayReciprocityDefect) {
   const double a = 10 * kLambda;
