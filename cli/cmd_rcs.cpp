@@ -22,6 +22,7 @@
 #include "em/po_solver.h"
 #include "em/sbr.h"
 #include "em/sweep.h"
+#include "em/vaa_linear.h"
 #include "em/vaa_model.h"
 #include "tagforge/version.h"
 
@@ -60,7 +61,7 @@ Action registerRcs(CLI::App& app) {
   cmd->add_option("--phi", o->phi, "Phi grid in degrees (default 0)");
   cmd->add_option("--pol", o->pol, "Polarizations (receive, transmit): VV,HH,VH,HV");
   cmd->add_option("--method", o->method,
-                  "auto (default: vaa for a vaa_tag spec, else sbr), sbr (multi-bounce), po (single bounce), "
+                  "auto (default: vaa for a vaa_tag or vaa_linear_tag spec, else sbr), sbr (multi-bounce), po (single bounce), "
                   "vaa (Van Atta antenna mode + SBR structural mode)")
       ->check(CLI::IsMember({"auto", "sbr", "po", "vaa"}));
   cmd->add_option("--modulator-state", o->modulatorState, "Van Atta modulator state 0 or 1 (FSK switch)")
@@ -131,10 +132,13 @@ Action registerRcs(CLI::App& app) {
     const double fmax = *std::max_element(freqs.begin(), freqs.end());
     warnIfImplausiblyLarge(o->input, in.surface, fmax, o->raysPerLambda);
     const geometry::VaaTagParams* vaa = in.spec ? std::get_if<geometry::VaaTagParams>(&in.spec->shape) : nullptr;
+    const geometry::VaaLinearTagParams* vaaLinear =
+        in.spec ? std::get_if<geometry::VaaLinearTagParams>(&in.spec->shape) : nullptr;
     std::string method = o->method;
-    if (method == "auto") method = vaa ? "vaa" : "sbr";
-    if (method == "vaa" && !vaa)
-      throw InputError(o->input, "/type", "--method vaa needs a vaa_tag spec (the antenna mode comes from its pair table)");
+    if (method == "auto") method = vaa || vaaLinear ? "vaa" : "sbr";
+    if (method == "vaa" && !vaa && !vaaLinear)
+      throw InputError(o->input, "/type",
+                       "--method vaa needs a vaa_tag spec or a vaa_linear_tag spec (the antenna mode comes from its pair table)");
     std::unique_ptr<Solver> structural, solver;
     if (method == "po") {
       checkPoFacetCount(in.surface, 299792458.0 / fmax / 4, o->maxFacets);
@@ -143,7 +147,11 @@ Action registerRcs(CLI::App& app) {
       auto sbr = std::make_unique<SbrSolver>(in.surface, SbrOptions{o->raysPerLambda, o->maxBounces, 0});
       sbr->setMaxRays(o->maxRays);
       structural = std::move(sbr);
-      if (method == "vaa") {
+      if (method == "vaa" && vaaLinear) {
+        // Same switches as the planar path: the modulator state, and the metal's SBR as structural mode.
+        solver = std::make_unique<LinearVaaSolver>(linearVaaParams(*vaaLinear, o->modulatorState),
+                                                   o->noStructural ? nullptr : structural.get(), in.spec->worldFromShape);
+      } else if (method == "vaa") {
         VaaOptions vo;
         vo.modulator_state = o->modulatorState;
         solver = std::make_unique<VaaSolver>(*vaa, vo, o->noStructural ? nullptr : structural.get(),

@@ -79,6 +79,16 @@ Json specFactsJson(const Spec& spec) {
     return {{"type", "vaa_tag"}, {"elements", {p->n, p->m}}, {"frequency_hz", p->frequency},
             {"lambda_g_m", p->lambda_g}, {"pairs", pairs}};
   }
+  if (const auto* p = std::get_if<VaaLinearTagParams>(&spec.shape)) {
+    const VaaLinearLayout lay = vaaLinearLayout(*p);
+    Json pairs = Json::array();
+    for (size_t q = 0; q < lay.line_length.size(); ++q)
+      pairs.push_back({{"columns", {lay.leftColumn(q), p->n - 1 - lay.leftColumn(q)}},
+                       {"line_length_m", lay.line_length[q]}, {"extra_lambda_g", lay.extra_lambda_g[q]}});
+    return {{"type", "vaa_linear_tag"}, {"columns", p->n}, {"patches_per_column", p->k},
+            {"frequency_hz", p->frequency}, {"lambda_g_m", p->lambda_g},
+            {"board_m", {lay.board_hi.x() - lay.board_lo.x(), lay.board_hi.y() - lay.board_lo.y()}}, {"pairs", pairs}};
+  }
   return nullptr;
 }
 
@@ -110,6 +120,9 @@ std::string specFactsText(const Json& f) {
   } else if (f["type"] == "vaa_tag") {
     os << "  Van Atta array " << f["elements"][0].get<int>() << " x " << f["elements"][1].get<int>() << ", "
        << f["pairs"].size() << " pairs, lambda_g " << mm(f["lambda_g_m"].get<double>()) << " mm\n";
+  } else if (f["type"] == "vaa_linear_tag") {
+    os << "  linear Van Atta array " << f["columns"].get<int>() << " columns x " << f["patches_per_column"].get<int>()
+       << " patches, " << f["pairs"].size() << " pairs, lambda_g " << mm(f["lambda_g_m"].get<double>()) << " mm\n";
   }
   return os.str();
 }

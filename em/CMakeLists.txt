@@ -6,6 +6,7 @@ add_library(tagforge_em
   sbr.cpp
   po_solver.cpp
   sweep.cpp
+  vaa_line.cpp
   vaa_linear.cpp
   compare.cpp
   vaa_model.cpp)

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "em/vaa_line.h"
+#include "geometry/vaa_tag.h"
+
 namespace tagforge::em {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -15,7 +18,44 @@ void require(bool ok, const std::string& what) {
 }
 }  // namespace
 
-LinearVaaSolver::LinearVaaSolver(const LinearVaaParams& params) : p_(params) {
+LinearVaaParams linearVaaParams(const geometry::VaaLinearTagParams& tag, int modulator_state) {
+  const geometry::VaaLinearLayout lay = geometry::vaaLinearLayout(tag);
+  const geometry::VaaLinearTagParams& g = lay.params;
+  LinearVaaParams p;
+  p.frequency = g.frequency;
+  p.n = g.n;
+  p.k = g.k;
+  p.pitch_x = g.pitch_x;
+  p.pitch_y = g.pitch_y;
+  p.cos_q = g.cos_q;
+  p.element_gain = g.element_gain;
+  p.efficiency = g.element_efficiency;
+  p.polarization = LinearVaaPolarization::Y;  // patches resonant along the column
+  p.modulator_state = modulator_state;
+  p.modulator_phase_deg = g.modulator_phase_deg;
+  p.modulator_loss_db = g.modulator_loss_db;
+  LinearVaaLines& l = p.lines;
+  l.enabled = true;
+  l.permittivity = g.permittivity;
+  l.substrate_thickness = g.substrate_thickness;
+  l.loss_tangent = g.loss_tangent;
+  l.line_width = g.line_width;
+  l.line_impedance = g.line_impedance;
+  l.lambda_g = g.lambda_g;
+  l.lengths = lay.line_length;
+  l.patch_width = g.patch_width;
+  l.patch_length = g.patch_length;
+  return p;
+}
+
+LinearVaaSolver::LinearVaaSolver(const LinearVaaParams& params, const Solver* structural,
+                                 const Eigen::Affine3d& worldFromTag)
+    : p_(params), structural_(structural) {
+  rot_ = worldFromTag.linear();
+  shift_ = worldFromTag.translation();
+  if (!(rot_.transpose() * rot_).isApprox(Eigen::Matrix3d::Identity(), 1e-9) || rot_.determinant() < 0)
+    throw std::invalid_argument("LinearVaaSolver: worldFromTag must be a rotation plus a translation");
+  placed_ = !worldFromTag.isApprox(Eigen::Affine3d::Identity(), 0.0);
   require(p_.frequency > 0, "frequency must be > 0");
   require(p_.n >= 2 && p_.n % 2 == 0, "n (columns) must be even and >= 2");
   require(p_.k >= 1, "k (patches per column) must be >= 1");
@@ -27,6 +67,66 @@ LinearVaaSolver::LinearVaaSolver(const LinearVaaParams& params) : p_(params) {
   require(p_.element_gain >= 0, "element_gain must be >= 0 (0: directivity 2 (q + 1))");
   require(p_.efficiency > 0 && p_.efficiency <= 1, "efficiency must be in (0, 1]");
   require(p_.line_loss_db >= 0, "line_loss_db must be >= 0");
+  require(p_.modulator_state == 0 || p_.modulator_state == 1, "modulator_state must be 0 or 1");
+  require(p_.modulator_loss_db[0] >= 0 && p_.modulator_loss_db[1] >= 0, "modulator_loss_db must be >= 0");
+  LinearVaaLines& l = p_.lines;
+  if (!l.enabled) return;
+  require(l.permittivity > 1, "lines.permittivity must be > 1");
+  require(l.substrate_thickness > 0, "lines.substrate_thickness must be > 0");
+  require(l.loss_tangent >= 0, "lines.loss_tangent must be >= 0");
+  require(l.line_impedance > 0 && l.conductivity > 0, "lines.line_impedance and lines.conductivity must be > 0");
+  require(l.line_width >= 0 && l.lambda_g >= 0 && l.q_factor >= 0, "lines.line_width, lambda_g, q_factor must be >= 0");
+  require(l.lengths.size() == static_cast<size_t>(p_.n / 2), "lines.lengths must hold n/2 pair lengths");
+  for (double len : l.lengths) require(len >= 0, "lines.lengths must be >= 0");
+  if (l.line_width == 0) l.line_width = geometry::microstripWidth(l.line_impedance, l.permittivity, l.substrate_thickness);
+  if (l.lambda_g == 0)
+    l.lambda_g = geometry::guidedWavelength(p_.frequency, l.line_width, l.permittivity, l.substrate_thickness);
+  if (l.patch_width == 0 || l.patch_length == 0) {
+    const auto d = geometry::patchTransmissionLine(p_.frequency, l.permittivity, l.substrate_thickness, l.patch_width);
+    if (l.patch_width == 0) l.patch_width = d.width;
+    if (l.patch_length == 0) l.patch_length = d.length;
+  }
+  const double sq = kC0 / (p_.frequency * l.lambda_g);
+  epsEff0_ = sq * sq;
+  q_ = l.q_factor > 0 ? l.q_factor
+                      : jacksonPatchQ(l.permittivity, l.substrate_thickness, l.patch_width, l.patch_length, p_.frequency);
+}
+
+namespace {
+MicrostripLine microstrip(const LinearVaaLines& l) {
+  return {l.permittivity, l.substrate_thickness, l.loss_tangent, l.line_width, l.line_impedance, l.conductivity};
+}
+}  // namespace
+
+double LinearVaaSolver::lineEpsEff(double freq_hz) const {
+  const LinearVaaLines& l = p_.lines;
+  if (!l.enabled) return 1.0;
+  return em::lineEpsEff(microstrip(l), epsEff0_, p_.frequency, l.dispersion == VaaDispersion::KirschningJansen, freq_hz);
+}
+
+double LinearVaaSolver::lineAttenuation(double freq_hz) const {
+  const LinearVaaLines& l = p_.lines;
+  if (!l.enabled || !l.line_loss) return 0.0;
+  const MicrostripLine m = microstrip(l);
+  return dielectricAttenuation(m, lineEpsEff(freq_hz), freq_hz) + conductorAttenuation(m, freq_hz);
+}
+
+Complex LinearVaaSolver::elementReflection(double freq_hz) const {
+  if (!p_.lines.enabled || !p_.lines.mismatch) return {0.0, 0.0};
+  return rlcReflection(freq_hz, p_.frequency, q_, p_.lines.line_impedance);
+}
+
+double LinearVaaSolver::seriesFeedPhaseStep(double freq_hz) const {
+  if (!p_.lines.enabled || !p_.lines.series_feed_squint) return 0.0;
+  return lineBeta(freq_hz, lineEpsEff(freq_hz)) * p_.lines.lambda_g - 2 * kPi;
+}
+
+Complex LinearVaaSolver::lineTransmission(size_t pair, double freq_hz) const {
+  const Complex mod = modulatorFactor(p_.modulator_state, p_.modulator_phase_deg, p_.modulator_loss_db) *
+                      std::pow(10.0, -p_.line_loss_db / 20.0);
+  if (!p_.lines.enabled) return mod;
+  return lineThrough(lineAttenuation(freq_hz), lineBeta(freq_hz, lineEpsEff(freq_hz)), p_.lines.lengths.at(pair),
+                     elementReflection(freq_hz), mod);
 }
 
 double LinearVaaSolver::elementBroadsideGain(double freq_hz) const {
@@ -54,12 +154,29 @@ std::array<double, 2> LinearVaaSolver::elementPattern(const Direction& d, double
 Complex LinearVaaSolver::columnArrayFactor(const Direction& d, double freq_hz) const {
   const double uy = std::sin(d.theta) * std::sin(d.phi);
   const double k0 = wavenumber(freq_hz);
+  const double step = seriesFeedPhaseStep(freq_hz);
   Complex af(0.0, 0.0);
   for (int j = 0; j < p_.k; ++j) {
-    const double y = (j - 0.5 * (p_.k - 1)) * p_.pitch_y;
-    af += std::polar(1.0, k0 * uy * y);
+    const double jc = j - 0.5 * (p_.k - 1);
+    af += std::polar(1.0, k0 * uy * jc * p_.pitch_y - jc * step);
   }
   return af;
+}
+
+Direction LinearVaaSolver::toTag(const Direction& world) const {
+  if (!placed_) return world;
+  const Vec3 rt = rot_.transpose() * directionVector(world);
+  Direction dt{std::acos(std::max(-1.0, std::min(1.0, rt.z()))), std::atan2(rt.y(), rt.x())};
+  if (std::hypot(rt.x(), rt.y()) < 1e-12) dt.phi = 0.0;
+  return dt;
+}
+
+std::array<double, 2> LinearVaaSolver::worldPattern(const Direction& world, double freq_hz) const {
+  if (!placed_) return elementPattern(world, freq_hz);
+  const Direction dt = toTag(world);
+  const auto e = elementPattern(dt, freq_hz);
+  const Vec3 v = rot_ * (e[0] * thetaHat(dt) + e[1] * phiHat(dt));
+  return {v.dot(thetaHat(world)), v.dot(phiHat(world))};
 }
 
 double LinearVaaSolver::twoWayColumnFactor(int k, double psi) {
@@ -80,33 +197,52 @@ double LinearVaaSolver::twoWayBeamwidth(int k, double pitch_y, double freq_hz) {
   return sinT >= 1 ? kPi : 2 * std::asin(sinT);
 }
 
-std::vector<Amplitudes> LinearVaaSolver::solve(const Direction& radar, const std::optional<Direction>& observer,
-                                               const std::vector<double>& freqs_hz, SolveStats* stats) const {
+std::vector<Amplitudes> LinearVaaSolver::antennaMode(const Direction& radar, const std::optional<Direction>& observer,
+                                                     const std::vector<double>& freqs_hz) const {
   const Direction obs = observer.value_or(radar);
-  const Vec3 rr = directionVector(radar), ro = directionVector(obs);
-  const double t = std::pow(10.0, -p_.line_loss_db / 20.0);
+  const Direction radarT = toTag(radar), obsT = toTag(obs);
+  const Vec3 rr = directionVector(radarT), ro = directionVector(obsT);  // tag frame
+  // The translation adds the same path to every element: k0 (r_r + r_o) . shift (world frame).
+  const double shiftPath = placed_ ? (directionVector(radar) + directionVector(obs)).dot(shift_) : 0.0;
   std::vector<Amplitudes> out(freqs_hz.size());
   for (size_t fi = 0; fi < freqs_hz.size(); ++fi) {
     const double f = freqs_hz[fi];
     const double k0 = wavenumber(f), lambda = kC0 / f;
-    const auto er = elementPattern(radar, f);
-    const auto eo = elementPattern(obs, f);
+    const auto er = worldPattern(radar, f);
+    const auto eo = worldPattern(obs, f);
     if ((er[0] == 0 && er[1] == 0) || (eo[0] == 0 && eo[1] == 0)) continue;
-    // Column i at x_i is joined to column n-1-i at -x_i.
+    const Complex gamma = elementReflection(f);
+    const Complex gl = gamma != Complex(0.0, 0.0) ? portLoadReflection(gamma, p_.lines.line_impedance) : Complex(0.0, 0.0);
+    std::vector<Complex> t(static_cast<size_t>(p_.n / 2));
+    for (size_t q = 0; q < t.size(); ++q) t[q] = lineTransmission(q, f);
+    // Column i at x_i is joined to column n-1-i at -x_i, through pair |i - (n-1)/2| - 1/2.
     Complex sum(0.0, 0.0);
     for (int i = 0; i < p_.n; ++i) {
       const double x = (i - 0.5 * (p_.n - 1)) * p_.pitch_x;
-      sum += std::polar(1.0, k0 * (rr.x() * x - ro.x() * x));
+      const size_t pair = static_cast<size_t>(i < p_.n / 2 ? p_.n / 2 - 1 - i : i - p_.n / 2);
+      sum += t[pair] * std::polar(1.0, k0 * (rr.x() * x - ro.x() * x));
+      if (gl != Complex(0.0, 0.0)) sum += gl * std::polar(1.0, k0 * (rr.x() + ro.x()) * x);
     }
-    const Complex c = lambda / std::sqrt(4 * kPi) * t * sum * columnArrayFactor(radar, f) *
-                      columnArrayFactor(obs, f) / static_cast<double>(p_.k);
+    if (placed_) sum *= std::polar(1.0, k0 * shiftPath);
+    const Complex c = lambda / std::sqrt(4 * kPi) * sum * columnArrayFactor(radarT, f) * columnArrayFactor(obsT, f) /
+                      static_cast<double>(p_.k);
     Amplitudes& a = out[fi];
     a[Pol::VV] = c * eo[0] * er[0];
     a[Pol::HH] = c * eo[1] * er[1];
     a[Pol::VH] = c * eo[0] * er[1];
     a[Pol::HV] = c * eo[1] * er[0];
   }
+  return out;
+}
+
+std::vector<Amplitudes> LinearVaaSolver::solve(const Direction& radar, const std::optional<Direction>& observer,
+                                               const std::vector<double>& freqs_hz, SolveStats* stats) const {
+  auto out = antennaMode(radar, observer, freqs_hz);
   if (stats) stats->rays += static_cast<size_t>(p_.n * p_.k) * freqs_hz.size();
+  if (structural_) {
+    const auto st = structural_->solve(radar, observer, freqs_hz, stats);
+    for (size_t i = 0; i < out.size(); ++i) out[i] += st[i];
+  }
   return out;
 }
 

@@ -2,8 +2,8 @@
 // Linear (1-D, RoS / Millimetro style) Van Atta array: n columns along x, each column a fixed
 // (non-retro-directive) in-phase line of k patches along y (series-fed, or one tall element when
 // k = 1), columns joined centrosymmetrically in x only (column i <-> column n-1-i). The array is
-// retro-directive in the xz-plane and has a narrow fixed beam in the yz-plane. Antenna mode only
-// (no structural mode). Formulas and checks: docs/em-vaa.md, section "Linear Van Atta array".
+// retro-directive in the xz-plane and has a narrow fixed beam in the yz-plane. Antenna mode
+// plus an optional structural mode. Formulas and checks: docs/em-vaa.md, section "Linear Van Atta array".
 //
 // Tag frame: board centred on the origin, normal +z; column i at x_i = (i - (n-1)/2) pitch_x,
 // patch j of a column at y_j = (j - (k-1)/2) pitch_y, all in z = 0.
@@ -32,21 +32,67 @@
 // | element_gain       | -    | 0       | >= 0, linear broadside gain; 0 = D0 = 2 (q + 1) |
 // | efficiency         | -    | 1       | (0, 1] |
 // | cap_cell_aperture  | -    | true    | G0 <= 4 pi pitch_x pitch_y / lambda^2 |
-// | line_loss_db       | dB   | 0       | >= 0, insertion loss of every pair line (the same for all) |
+// | line_loss_db       | dB   | 0       | >= 0, extra insertion loss of every pair line (on top of the line model) |
 // | polarization       | -    | Y       | X or Y (the patches' polarization axis) |
+// | modulator_state    | -    | 0       | 0, 1 |
+// | modulator_phase_deg| deg  | 180     | any (extra phase of state 1) |
+// | modulator_loss_db  | dB   | {0, 0}  | >= 0 per state |
+// | lines.enabled      | -    | false   | false: ideal lines, in phase at every frequency (line_loss_db only) |
+// | lines.permittivity, substrate_thickness, loss_tangent | -, m, - | 3.0, 0.127 mm, 0.001 | the substrate (RO3003) |
+// | lines.line_width   | m    | 0       | > 0, 0 = Hammerstad-Wheeler width for line_impedance |
+// | lines.line_impedance | ohm | 50     | > 0 |
+// | lines.conductivity | S/m  | 5.8e7   | > 0 |
+// | lines.lambda_g     | m    | 0       | > 0, 0 = quasi-static at frequency |
+// | lines.lengths      | m    | -       | n/2 lengths, pair p joins column n/2-1-p and n/2+p (required when enabled) |
+// | lines.line_loss    | -    | true    | dielectric + conductor loss (em/vaa_line.h) |
+// | lines.dispersion   | -    | None    | None, KirschningJansen |
+// | lines.mismatch     | -    | true    | column port = RLC at frequency (Q below); (1 - |G|^2) and the self term |
+// | lines.q_factor     | -    | 0       | >= 0, 0 = Jackson's formula from patch_width, patch_length |
+// | lines.patch_width, patch_length | m | 0 | > 0, 0 = transmission-line model (for the Q only) |
+// | lines.series_feed_squint | - | true | the column's phase step beta(f) lambda_g(f0) (beam squint) |
 //
-// Not modelled: line dispersion and series-feed beam squint across the band (the lines and the
-// series feed are taken in phase at every frequency), mismatch, mutual coupling, structural mode.
+// Line model (lines.enabled): pair p's through transmission
+//   T_p(f) = e^{-(alpha + j beta) L_p} (1 - |Gamma|^2) 10^{-IL_state/20} e^{-j state phase} 10^{-line_loss_db/20},
+// the self term lambda/sqrt(4 pi) Gamma_L sum_i (P(r_o).u_p)(P(r_r).e_q) e^{j k0 (r_r + r_o) . x_i},
+// and with series_feed_squint the column excitation w_j = e^{-j (j - (k-1)/2) (beta(f) lambda_g0 - 2 pi)}
+// (the feed runs one guided wavelength of line per patch at f0, fed at j = 0; its loss and the
+// amplitude taper of a real series feed are not modelled). Without the line model only the modulator
+// and line_loss_db act (the column is in phase at every frequency).
+//
+// Not modelled: mutual coupling, multiple reflections on the lines, the series feed's loss and
+// amplitude taper, coupling between lines.
 #include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "em/solver.h"
+#include "em/vaa_model.h"  // VaaDispersion
+#include "geometry/vaa_linear_tag.h"
 
 namespace tagforge::em {
 
 enum class LinearVaaPolarization { X, Y };
+
+struct LinearVaaLines {
+  bool enabled = false;
+  double permittivity = 3.0;
+  double substrate_thickness = 0.127e-3;
+  double loss_tangent = 0.001;
+  double line_width = 0.0;
+  double line_impedance = 50.0;
+  double conductivity = 5.8e7;
+  double lambda_g = 0.0;
+  std::vector<double> lengths;
+  bool line_loss = true;
+  VaaDispersion dispersion = VaaDispersion::None;
+  bool mismatch = true;
+  double q_factor = 0.0;
+  double patch_width = 0.0, patch_length = 0.0;
+  bool series_feed_squint = true;
+};
 
 struct LinearVaaParams {
   double frequency = 79e9;
@@ -60,16 +106,31 @@ struct LinearVaaParams {
   bool cap_cell_aperture = true;
   double line_loss_db = 0.0;
   LinearVaaPolarization polarization = LinearVaaPolarization::Y;
+  int modulator_state = 0;
+  double modulator_phase_deg = 180.0;
+  std::array<double, 2> modulator_loss_db{0.0, 0.0};
+  LinearVaaLines lines;
 };
+
+// The solver parameters of a vaa_linear_tag spec: its columns, pitches, element, the line table
+// (lengths from the layout, substrate, width, lambda_g, patch size for the Q), line model on.
+LinearVaaParams linearVaaParams(const geometry::VaaLinearTagParams& tag, int modulator_state = 0);
 
 class LinearVaaSolver : public Solver {
  public:
-  // Throws std::invalid_argument on parameters outside the table above.
-  explicit LinearVaaSolver(const LinearVaaParams& params);
+  // Throws std::invalid_argument on parameters outside the table above or a non-rigid transform.
+  // structural: optional solver of the tag's metal in the world frame (not owned; must outlive
+  // this object), added coherently. worldFromTag: placement (rotation + translation); directions,
+  // bases and phases of solve() are in the world frame.
+  explicit LinearVaaSolver(const LinearVaaParams& params, const Solver* structural = nullptr,
+                           const Eigen::Affine3d& worldFromTag = Eigen::Affine3d::Identity());
 
   std::vector<Amplitudes> solve(const Direction& radar, const std::optional<Direction>& observer,
                                 const std::vector<double>& freqs_hz, SolveStats* stats = nullptr) const override;
   std::string method() const override { return "vaa-linear"; }
+  // Antenna mode only (no structural part).
+  std::vector<Amplitudes> antennaMode(const Direction& radar, const std::optional<Direction>& observer,
+                                      const std::vector<double>& freqs_hz) const;
 
   const LinearVaaParams& params() const { return p_; }  // completed (pitches filled in)
   double boardWidth() const { return p_.n * p_.pitch_x; }   // m, along x
@@ -79,8 +140,18 @@ class LinearVaaSolver : public Solver {
   // (theta_hat, phi_hat components at d, |p|^2 = gain), tag frame.
   double elementBroadsideGain(double freq_hz) const;
   std::array<double, 2> elementPattern(const Direction& d, double freq_hz) const;
-  // Complex array factor of one column, sum_j exp(j k0 r . y_j), |AF| = k at broadside.
+  // Complex array factor of one column, sum_j w_j exp(j k0 r . y_j) (tag frame), |AF| = k at
+  // broadside at f0 (w_j = 1 without the series-feed squint).
   Complex columnArrayFactor(const Direction& d, double freq_hz) const;
+  // Line model (lines.enabled; else ideal: eps_eff 1, no loss, Gamma 0).
+  double lineEpsEff(double freq_hz) const;
+  double lineAttenuation(double freq_hz) const;  // Np/m, dielectric + conductor (0 when line_loss off)
+  Complex elementReflection(double freq_hz) const;  // column port Gamma (0 without mismatch)
+  double qFactor() const { return q_; }
+  // Per-patch phase error of the series feed, beta(f) lambda_g0 - 2 pi (0 without squint).
+  double seriesFeedPhaseStep(double freq_hz) const;
+  // Through transmission of pair p (column n/2-1-p <-> n/2+p), line, mismatch, modulator and line_loss_db.
+  Complex lineTransmission(size_t pair, double freq_hz) const;
 
   // Closed forms (exposed for tests and docs).
   // Two-way normalised column factor |AF / k|^4 at psi = k0 pitch_y sin(theta) sin(phi).
@@ -92,6 +163,14 @@ class LinearVaaSolver : public Solver {
 
  private:
   LinearVaaParams p_;
+  const Solver* structural_ = nullptr;
+  Eigen::Matrix3d rot_ = Eigen::Matrix3d::Identity();
+  Vec3 shift_ = Vec3::Zero();
+  bool placed_ = false;  // worldFromTag is not the identity
+  double epsEff0_ = 1.0;
+  double q_ = 0.0;
+  Direction toTag(const Direction& world) const;
+  std::array<double, 2> worldPattern(const Direction& world, double freq_hz) const;
 };
 
 }  // namespace tagforge::em

@@ -4,16 +4,21 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "em/vaa_line.h"
+
 namespace tagforge::em {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kC0 = 299792458.0;
-constexpr double kMu0 = 4e-7 * kPi;
 
 double sinc(double x) { return std::abs(x) < 1e-12 ? 1.0 : std::sin(x) / x; }
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("VaaOptions: " + what);
+}
+
+MicrostripLine lineOf(const geometry::VaaTagParams& p, double conductivity) {
+  return {p.permittivity, p.substrate_thickness, p.loss_tangent, p.line_width, p.line_impedance, conductivity};
 }
 }  // namespace
 
@@ -65,12 +70,7 @@ VaaSolver::VaaSolver(const geometry::VaaTagParams& params, VaaOptions options, c
   if (options_.q_factor > 0) {
     q_ = options_.q_factor;
   } else {
-    // Jackson & Alexopoulos (IEEE TAP 39(3), 1991) VSWR <= 2 bandwidth of a thin patch:
-    // BW = 3.77 (er - 1)/er^2 (W/L)(h/lambda0); for a parallel RLC, BW = (S - 1)/(Q sqrt(S)), S = 2.
-    const double er = p.permittivity;
-    const double lambda0 = kC0 / p.frequency;
-    const double bw = 3.77 * (er - 1) / (er * er) * (p.patch_width / p.patch_length) * (p.substrate_thickness / lambda0);
-    q_ = bw > 0 ? 1.0 / (std::sqrt(2.0) * bw) : 1e6;
+    q_ = jacksonPatchQ(p.permittivity, p.substrate_thickness, p.patch_width, p.patch_length, p.frequency);
   }
 }
 
@@ -155,17 +155,7 @@ double VaaSolver::elementGain(const Direction& d, double freq_hz) const {
 // ---------------------------------------------------------------- lines
 
 double VaaSolver::kjEpsEff(double freq_hz) const {
-  const auto& p = layout_.params;
-  const double er = p.permittivity, h = p.substrate_thickness, w = p.line_width;
-  const double e0 = geometry::microstripEpsEff(w, er, h);
-  const double u = w / h;
-  const double fn = freq_hz * 1e-9 * h * 1e3;  // GHz * mm
-  const double p1 = 0.27488 + (0.6315 + 0.525 / std::pow(1 + 0.0157 * fn, 20)) * u - 0.065683 * std::exp(-8.7513 * u);
-  const double p2 = 0.33622 * (1 - std::exp(-0.03442 * er));
-  const double p3 = 0.0363 * std::exp(-4.6 * u) * (1 - std::exp(-std::pow(fn / 38.7, 4.97)));
-  const double p4 = 1 + 2.751 * (1 - std::exp(-std::pow(er / 15.916, 8)));
-  const double pf = p1 * p2 * std::pow((0.1844 + p3 * p4) * fn, 1.5763);
-  return er - (er - e0) / (1 + pf);
+  return kirschningJansenEpsEff(lineOf(layout_.params, options_.conductivity), freq_hz);
 }
 
 double VaaSolver::lineEpsEff(double freq_hz) const {
@@ -173,21 +163,14 @@ double VaaSolver::lineEpsEff(double freq_hz) const {
   return epsCal_ * kjEpsEff(freq_hz);
 }
 
-double VaaSolver::lineBeta(double freq_hz) const { return 2 * kPi * freq_hz * std::sqrt(lineEpsEff(freq_hz)) / kC0; }
+double VaaSolver::lineBeta(double freq_hz) const { return em::lineBeta(freq_hz, lineEpsEff(freq_hz)); }
 
 double VaaSolver::dielectricAttenuation(double freq_hz) const {
-  // Pozar, Microwave Engineering, 4th ed., Eq. 3.198.
-  const auto& p = layout_.params;
-  const double er = p.permittivity, ee = lineEpsEff(freq_hz);
-  if (er <= 1.0) return 0.0;
-  return wavenumber(freq_hz) * er * (ee - 1) * p.loss_tangent / (2 * std::sqrt(ee) * (er - 1));
+  return em::dielectricAttenuation(lineOf(layout_.params, options_.conductivity), lineEpsEff(freq_hz), freq_hz);
 }
 
 double VaaSolver::conductorAttenuation(double freq_hz) const {
-  // Pozar Eq. 3.199: alpha_c = R_s / (Z0 W), R_s = 1/(sigma delta_s) = sqrt(omega mu0 / (2 sigma)).
-  const auto& p = layout_.params;
-  const double rs = std::sqrt(kPi * freq_hz * kMu0 / options_.conductivity);
-  return rs / (p.line_impedance * p.line_width);
+  return em::conductorAttenuation(lineOf(layout_.params, options_.conductivity), freq_hz);
 }
 
 double VaaSolver::lineAttenuation(double freq_hz) const {
@@ -196,20 +179,13 @@ double VaaSolver::lineAttenuation(double freq_hz) const {
 
 Complex VaaSolver::elementReflection(double freq_hz) const {
   if (!options_.mismatch) return {0.0, 0.0};
-  // Parallel RLC resonant at the design frequency, R = Z0 (matched there), loaded Q = q_.
-  const double f0 = layout_.params.frequency, z0 = layout_.params.line_impedance;
-  const Complex z = z0 / Complex(1.0, q_ * (freq_hz / f0 - f0 / freq_hz));
-  return (z - z0) / (z + z0);
+  return rlcReflection(freq_hz, layout_.params.frequency, q_, layout_.params.line_impedance);
 }
 
 Complex VaaSolver::lineTransmission(size_t pair, double freq_hz) const {
-  const double len = layout_.pairs.at(pair).line_length;
-  const Complex gamma(lineAttenuation(freq_hz), lineBeta(freq_hz));
-  const double g2 = std::norm(elementReflection(freq_hz));
   const int st = options_.modulator_state;
-  const double mod = std::pow(10.0, -options_.modulator_loss_db[static_cast<size_t>(st)] / 20.0);
-  const Complex modPhase = std::polar(1.0, -st * options_.modulator_phase_deg * kPi / 180.0);
-  return std::exp(-gamma * len) * (1.0 - g2) * mod * modPhase;
+  return lineThrough(lineAttenuation(freq_hz), lineBeta(freq_hz), layout_.pairs.at(pair).line_length,
+                     elementReflection(freq_hz), modulatorFactor(st, options_.modulator_phase_deg, options_.modulator_loss_db));
 }
 
 // ---------------------------------------------------------------- solve

@@ -2,7 +2,7 @@
 //
 // | key                   | unit | default   | valid range                 |
 // |-----------------------|------|-----------|-----------------------------|
-// | type                  | -    | required  | plate, dihedral, trihedral, sphere, cr_array_tag, vaa_tag, mesh |
+// | type                  | -    | required  | plate, dihedral, trihedral, sphere, cr_array_tag, vaa_tag, vaa_linear_tag, mesh |
 // | transform.rotate_deg  | deg  | [0, 0, 0] | finite; applied x, then y, then z (R = Rz Ry Rx) |
 // | transform.translate   | m    | [0, 0, 0] | finite lengths; applied after the rotation |
 // | fabrication           | -    | see prism.cpp (wall_thickness, density, material) |
@@ -95,10 +95,11 @@ Spec parseSpec(const Json& j, const std::string& file) {
   else if (s.type == "sphere") s.shape = parseSphere(r);
   else if (s.type == "cr_array_tag") s.shape = parseCrArray(r);
   else if (s.type == "vaa_tag") s.shape = parseVaaTag(r);
+  else if (s.type == "vaa_linear_tag") s.shape = parseVaaLinearTag(r);
   else if (s.type == "mesh") s.shape = parseMeshFile(r);
   else
     r.fail("type", "unknown spec type '" + s.type +
-                       "'; allowed: plate, dihedral, trihedral, sphere, cr_array_tag, vaa_tag, mesh");
+                       "'; allowed: plate, dihedral, trihedral, sphere, cr_array_tag, vaa_tag, vaa_linear_tag, mesh");
   return s;
 }
 
@@ -112,6 +113,7 @@ Mesh buildSurface(const Spec& spec) {
     Mesh operator()(const SphereParams& p) const { return makeIcosphere(p); }
     Mesh operator()(const CrArrayParams& p) const { return makeCrArrayTag(p); }
     Mesh operator()(const VaaTagParams& p) const { return makeVaaTag(p); }
+    Mesh operator()(const VaaLinearTagParams& p) const { return makeVaaLinearTag(p); }
     Mesh operator()(const MeshFileParams& p) const { return readMesh(p.path, p.metres_per_unit); }
   };
   try {
@@ -134,6 +136,7 @@ std::vector<SolidPiece> buildPieces(const Spec& spec) {
     std::vector<SolidPiece> operator()(const SphereParams& p) const { return spherePieces(p, fab); }
     std::vector<SolidPiece> operator()(const CrArrayParams& p) const { return crArrayPieces(p, fab); }
     std::vector<SolidPiece> operator()(const VaaTagParams& p) const { return vaaPieces(p, fab); }
+    std::vector<SolidPiece> operator()(const VaaLinearTagParams& p) const { return vaaLinearPieces(p, fab); }
     std::vector<SolidPiece> operator()(const MeshFileParams& p) const {
       Mesh m = readMesh(p.path, p.metres_per_unit);
       if (!m.isClosed())

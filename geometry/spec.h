@@ -8,6 +8,7 @@
 #include "core/json_reader.h"
 #include "geometry/generators.h"
 #include "geometry/mesh.h"
+#include "geometry/vaa_linear_tag.h"
 #include "geometry/vaa_tag.h"
 
 namespace tagforge::geometry {
@@ -18,7 +19,7 @@ struct MeshFileParams {
 };
 
 using Shape = std::variant<PlateParams, DihedralParams, TrihedralParams, SphereParams, CrArrayParams,
-                           VaaTagParams, MeshFileParams>;
+                           VaaTagParams, MeshFileParams, VaaLinearTagParams>;
 
 struct Spec {
   std::string file;   // where it came from (for messages)

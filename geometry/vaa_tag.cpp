@@ -45,9 +45,7 @@ namespace {
 
 using Vec2 = Eigen::Vector2d;
 
-struct Rect {
-  Vec2 lo, hi;
-};
+using Rect = StripRect;
 
 std::string mm(double v) {
   std::ostringstream os;
@@ -60,9 +58,8 @@ std::string mm(double v) {
   throw InputError("", pointer, message);
 }
 
-// Strip of width w along an axis-parallel polyline, as non-overlapping rectangles: one per
-// segment (trimmed by w/2 at every bend) and a w x w square at every bend. Its area is
-// exactly w * (centreline length).
+}  // namespace
+
 std::vector<Rect> stripRects(const std::vector<Vec2>& c, double w) {
   std::vector<Rect> out;
   const size_t segs = c.size() - 1;
@@ -90,9 +87,6 @@ std::vector<Rect> stripRects(const std::vector<Vec2>& c, double w) {
   return out;
 }
 
-// Boxes for the fabrication solid: one per segment, extended by w/2 at every bend (so
-// consecutive segments overlap in the bend square instead of touching along an edge only,
-// which CGAL's union refuses) and by `intoPatch` past both feed points into the patches.
 std::vector<Rect> stripPieceRects(const std::vector<Vec2>& c, double w, double intoPatch) {
   std::vector<Rect> out;
   const size_t segs = c.size() - 1;
@@ -106,6 +100,8 @@ std::vector<Rect> stripPieceRects(const std::vector<Vec2>& c, double w, double i
   }
   return out;
 }
+
+namespace {
 
 // The patch outline as convex pieces (counter-clockwise about +z): the body above the notch
 // (with vertices where the notch and the line meet it, so the mesh is conforming) and the two
@@ -290,6 +286,22 @@ VaaTagParams vaaCompleted(const VaaTagParams& in) {
   return p;
 }
 
+void parsePitchXY(ObjectReader& r, double& x, double& y) {
+  if (const Json* pitch = r.rawOptional("pitch")) {
+    if (pitch->is_array()) {
+      if (pitch->size() != 2)
+        r.fail("pitch",
+               "expected a length or an array of two lengths [x, y], got an array of " + std::to_string(pitch->size()));
+      x = ObjectReader::quantityValue((*pitch)[0], Quantity::Length, r.file(),
+                              jsonPointerChild(r.pointer("pitch"), 0), Bounds::positive());
+      y = ObjectReader::quantityValue((*pitch)[1], Quantity::Length, r.file(),
+                              jsonPointerChild(r.pointer("pitch"), 1), Bounds::positive());
+    } else {
+      x = y = ObjectReader::quantityValue(*pitch, Quantity::Length, r.file(), r.pointer("pitch"), Bounds::positive());
+    }
+  }
+}
+
 VaaTagParams parseVaaTag(ObjectReader& r) {
   VaaTagParams p;
   p.frequency = r.quantity("frequency", Quantity::Frequency, p.frequency, Bounds::closed(1e9, 300e9));
@@ -312,20 +324,7 @@ VaaTagParams parseVaaTag(ObjectReader& r) {
   p.lambda_g = r.quantity("lambda_g", Quantity::Length, 0.0, Bounds::positive());
   p.max_spread_lambda_g =
       r.quantity("max_spread_lambda_g", Quantity::Dimensionless, p.max_spread_lambda_g, Bounds::closed(0.0, 1000.0));
-  if (const Json* pitch = r.rawOptional("pitch")) {
-    if (pitch->is_array()) {
-      if (pitch->size() != 2)
-        r.fail("pitch",
-               "expected a length or an array of two lengths [x, y], got an array of " + std::to_string(pitch->size()));
-      p.pitch_x = ObjectReader::quantityValue((*pitch)[0], Quantity::Length, r.file(),
-                                              jsonPointerChild(r.pointer("pitch"), 0), Bounds::positive());
-      p.pitch_y = ObjectReader::quantityValue((*pitch)[1], Quantity::Length, r.file(),
-                                              jsonPointerChild(r.pointer("pitch"), 1), Bounds::positive());
-    } else {
-      p.pitch_x = p.pitch_y =
-          ObjectReader::quantityValue(*pitch, Quantity::Length, r.file(), r.pointer("pitch"), Bounds::positive());
-    }
-  }
+  parsePitchXY(r, p.pitch_x, p.pitch_y);
   if (auto pr = r.objectOptional("patch")) {
     p.patch_width = pr->quantity("width", Quantity::Length, 0.0, Bounds::positive());
     p.patch_length = pr->quantity("length", Quantity::Length, 0.0, Bounds::positive());

@@ -81,6 +81,21 @@ struct VaaLayout {
 };
 
 VaaTagParams parseVaaTag(ObjectReader& r);
+// Optional key "pitch": a length (x = y) or [x, y] (positive lengths); x, y unchanged when absent.
+// Shared with vaa_linear_tag.
+void parsePitchXY(ObjectReader& r, double& x, double& y);
+
+// Strip of width w along an axis-parallel polyline (shared with vaa_linear_tag):
+// stripRects: non-overlapping rectangles, one per segment (trimmed by w/2 at every bend) and a
+// w x w square at every bend, area exactly w * (centreline length) (EM surface).
+// stripPieceRects: boxes for the fabrication solid, one per segment, extended by w/2 at every bend
+// (consecutive segments overlap in the bend square instead of touching along an edge only, which
+// CGAL's union refuses) and by `intoPatch` past both ends into the patches.
+struct StripRect {
+  Eigen::Vector2d lo, hi;
+};
+std::vector<StripRect> stripRects(const std::vector<Eigen::Vector2d>& c, double w);
+std::vector<StripRect> stripPieceRects(const std::vector<Eigen::Vector2d>& c, double w, double intoPatch);
 std::vector<VaaPair> vaaPairTable(const VaaTagParams& p);
 Mesh makeVaaTag(const VaaTagParams& p);
 // Pieces: "substrate" box, copper "ground" box below it, copper boxes for each convex patch piece

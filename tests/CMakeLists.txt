@@ -19,6 +19,7 @@ tagforge_add_tests(tagforge_tests_geometry
     geometry/generators_test.cpp
     geometry/cr_array_tag_test.cpp
     geometry/vaa_tag_test.cpp
+    geometry/vaa_linear_tag_test.cpp
     geometry/solid_test.cpp
     geometry/mesh_io_test.cpp)
 
@@ -42,6 +43,9 @@ tagforge_add_tests(tagforge_tests_em
     em/vaa_linear_test.cpp
     em/compare_test.cpp
     em/vaa_model_test.cpp)
+# [vaa] the linear VAA's CLI test runs `tagforge rcs` and compares with the solver called directly.
+target_compile_definitions(tagforge_tests_em PRIVATE TAGFORGE_CLI="$<TARGET_FILE:tagforge>")
+add_dependencies(tagforge_tests_em tagforge)
 
 tagforge_add_tests(tagforge_tests_design
   LIBS tagforge::design

@@ -6,8 +6,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "em/rcs_map.h"
+#include "em/sbr.h"
 #include "em/vaa_linear.h"
+#include "geometry/spec.h"
 #include "geometry/vaa_tag.h"
+#include "support/cli.h"
 #include "support/near.h"
 
 using namespace tagforge;
@@ -196,3 +200,243 @@ TEST(VaaLinear, LineLossEntersOnce) {
   const LinearVaaSolver ideal(p);
   EXPECT_NEAR_DB(sigma(lossy, {deg(20), 0}, Pol::HH), sigma(ideal, {deg(20), 0}, Pol::HH) / std::pow(10.0, 0.15), 1e-9);
 }
+
+// ---------------------------------------------------------------- line model (lines.enabled)
+
+namespace {
+constexpr double kMu0 = 4e-7 * kPi;
+
+// 8 columns x 4 patches on RO3003, lines L0 + p lambda_g (p = 0..3), isotropic-like element
+// (q = 0, gain 2, no cap) so that at broadside s_VV = lambda/sqrt(4 pi) G k 2 sum_p T_p.
+LinearVaaParams lined() {
+  LinearVaaParams p;
+  p.n = 8;
+  p.k = 4;
+  p.cos_q = 0;
+  p.element_gain = 2.0;
+  p.cap_cell_aperture = false;
+  p.pitch_y = rosPitchY();
+  LinearVaaLines& l = p.lines;
+  l.enabled = true;
+  l.lambda_g = rosPitchY();
+  for (int q = 0; q < 4; ++q) l.lengths.push_back(5e-3 + q * l.lambda_g);
+  l.mismatch = false;
+  l.series_feed_squint = false;
+  return p;
+}
+
+Complex broadsideVV(const LinearVaaSolver& s, double f) { return s.solve({0, deg(90)}, std::nullopt, {f})[0][Pol::VV]; }
+
+// Hand form of the broadside sum with per-pair transmissions t_p (no self term).
+Complex handBroadside(const LinearVaaParams& p, double f, const std::vector<Complex>& t) {
+  Complex sum(0, 0);
+  for (const Complex& x : t) sum += 2.0 * x;
+  return (kC0 / f) / std::sqrt(4 * kPi) * p.element_gain * p.k * sum;
+}
+}  // namespace
+
+TEST(VaaLinearLines, LossEntersOncePerPath) {
+  LinearVaaParams p = lined();
+  const LinearVaaSolver lossy(p);
+  p.lines.line_loss = false;
+  const LinearVaaSolver ideal(p);
+  // Pozar 3.198 / 3.199 by hand, eps_eff from lambda_g.
+  const LinearVaaLines& l = lossy.params().lines;
+  const double ee = std::pow(kC0 / (kF * l.lambda_g), 2), er = l.permittivity;
+  const double ad = wavenumber(kF) * er * (ee - 1) * l.loss_tangent / (2 * std::sqrt(ee) * (er - 1));
+  const double ac = std::sqrt(kPi * kF * kMu0 / l.conductivity) / (l.line_impedance * l.line_width);
+  EXPECT_NEAR_REL(lossy.lineAttenuation(kF), ad + ac, 1e-12);
+  double mean = 0;
+  for (double len : l.lengths) mean += std::exp(-(ad + ac) * len) / l.lengths.size();
+  // At f0 the lines are in phase (whole lambda_g apart): sigma ratio = (mean e^{-alpha L_p})^2, i.e.
+  // every path crosses one line once.
+  const double ratio = std::norm(broadsideVV(lossy, kF)) / std::norm(broadsideVV(ideal, kF));
+  std::printf("alpha = %.3f dB/m, broadside loss %.4f dB (hand %.4f dB)\n", 20 * std::log10(std::exp(1.0)) * (ad + ac),
+              -10 * std::log10(ratio), -20 * std::log10(mean));
+  EXPECT_NEAR_REL(ratio, mean * mean, 1e-9);
+  // Ideal lines: |T| = 1, the pattern of the old ideal model at f0 (line_loss_db path unchanged).
+  LinearVaaParams q = lined();
+  q.lines.enabled = false;
+  EXPECT_NEAR_REL(std::norm(broadsideVV(ideal, kF)), std::norm(broadsideVV(LinearVaaSolver(q), kF)), 1e-9);
+}
+
+TEST(VaaLinearLines, DispersionPhaseDriftBetweenPairsAcrossTheBand) {
+  LinearVaaParams p = lined();
+  p.lines.line_loss = false;
+  const LinearVaaSolver none(p);
+  p.lines.dispersion = VaaDispersion::KirschningJansen;
+  const LinearVaaSolver kj(p);
+  for (double f : {77e9, 78e9, 80e9, 81e9}) {
+    std::vector<Complex> t;
+    for (size_t q = 0; q < 4; ++q) {
+      // Constant eps_eff: pair q drifts by -2 pi q (f/f0 - 1) from the innermost pair.
+      const Complex rel = none.lineTransmission(q, f) / none.lineTransmission(0, f);
+      const double want = -2 * kPi * q * (f / kF - 1);
+      EXPECT_NEAR(std::arg(rel * std::polar(1.0, -want)), 0.0, 1e-9) << f << " " << q;
+      t.push_back(none.lineTransmission(q, f));
+      // Kirschning-Jansen: beta(f) from the solver's eps_eff(f) (meets lambda_g at f0), larger drift above f0.
+      const double bkj = 2 * kPi * f * std::sqrt(kj.lineEpsEff(f)) / kC0;
+      const Complex relKj = kj.lineTransmission(q, f) / kj.lineTransmission(0, f);
+      EXPECT_NEAR(std::arg(relKj * std::polar(1.0, bkj * q * p.lines.lambda_g)), 0.0, 1e-9) << f << " " << q;
+    }
+    EXPECT_NEAR_REL(std::abs(broadsideVV(none, f)), std::abs(handBroadside(p, f, t)), 1e-9) << f;
+  }
+  EXPECT_NEAR_REL(kj.lineEpsEff(kF), none.lineEpsEff(kF), 1e-12);
+  EXPECT_GT(kj.lineEpsEff(81e9), kj.lineEpsEff(77e9));
+  // The band edge loses coherence: 3 lambda_g spread at +2 GHz = 27.3 deg.
+  EXPECT_LT(std::norm(broadsideVV(none, 81e9)) / std::pow(81e9 / kF, -2), std::norm(broadsideVV(none, kF)));
+}
+
+TEST(VaaLinearLines, MismatchReducesTheBandEdges) {
+  LinearVaaParams p = lined();
+  p.lines.line_loss = false;
+  const LinearVaaSolver matched(p);
+  p.lines.mismatch = true;
+  const LinearVaaSolver mm(p);
+  // Jackson & Alexopoulos Q of the transmission-line patch, by hand.
+  const LinearVaaLines& l = mm.params().lines;
+  const double bw = 3.77 * (l.permittivity - 1) / std::pow(l.permittivity, 2) * (l.patch_width / l.patch_length) *
+                    (l.substrate_thickness / (kC0 / kF));
+  EXPECT_NEAR_REL(mm.qFactor(), 1 / (std::sqrt(2.0) * bw), 1e-12);
+  EXPECT_NEAR(std::abs(mm.elementReflection(kF)), 0.0, 1e-15);
+  EXPECT_NEAR_REL(std::norm(broadsideVV(mm, kF)), std::norm(broadsideVV(matched, kF)), 1e-12);
+  for (double f : {76e9, 82e9}) {
+    const double x = mm.qFactor() * (f / kF - kF / f);
+    const Complex z = 1.0 / Complex(1.0, x), g = (z - 1.0) / (z + 1.0);  // z0 = 1
+    const Complex gl = (1.0 - std::conj(z)) / (1.0 + z);
+    std::vector<Complex> t;
+    for (size_t q = 0; q < 4; ++q) t.push_back(matched.lineTransmission(q, f) * (1 - std::norm(g)));
+    // Through terms (1 - |G|^2) plus the self term n Gamma_L at broadside.
+    const Complex want = handBroadside(p, f, t) + (kC0 / f) / std::sqrt(4 * kPi) * p.element_gain * p.k * 8.0 * gl;
+    const Complex got = broadsideVV(mm, f);
+    EXPECT_NEAR(std::abs(got - want), 0.0, 1e-9 * std::abs(want)) << f;
+    std::printf("f = %.0f GHz: |Gamma| = %.3f, mismatched / matched %.2f dB\n", f * 1e-9, std::abs(g),
+                10 * std::log10(std::norm(got) / std::norm(broadsideVV(matched, f))));
+    EXPECT_LT(std::norm(got), std::norm(broadsideVV(matched, f))) << f;
+  }
+}
+
+TEST(VaaLinearLines, ModulatorStateOneFlipsSignWithInsertionLoss) {
+  LinearVaaParams p = lined();
+  p.lines.mismatch = false;
+  p.modulator_loss_db = {0.5, 1.2};
+  const LinearVaaSolver s0(p);
+  p.modulator_state = 1;
+  const LinearVaaSolver s1(p);
+  for (double f : {78e9, 79e9, 80e9})
+    for (Direction d : {Direction{0, deg(90)}, Direction{deg(25), 0}, Direction{deg(3), deg(60)}}) {
+      const auto a0 = s0.solve(d, std::nullopt, {f})[0], a1 = s1.solve(d, std::nullopt, {f})[0];
+      for (Pol pol : {Pol::VV, Pol::HH}) {
+        const Complex want = -a0[pol] * std::pow(10.0, -(1.2 - 0.5) / 20);
+        EXPECT_NEAR(std::abs(a1[pol] - want), 0.0, 1e-12 * std::abs(a0[pol]) + 1e-30) << f << " " << d.theta;
+      }
+    }
+}
+
+TEST(VaaLinearLines, SeriesFeedSquintMovesTheColumnBeam) {
+  LinearVaaParams p = lined();
+  p.k = 16;
+  p.lines.series_feed_squint = true;
+  const LinearVaaSolver s(p);
+  const double f = 80e9;
+  // Constant eps_eff: the per-patch step is 2 pi (f/f0 - 1); the beam peaks where k0 pitch_y sin t = step.
+  EXPECT_NEAR(s.seriesFeedPhaseStep(f), 2 * kPi * (f / kF - 1), 1e-9);
+  const double want = std::asin(2 * kPi * (f / kF - 1) / (wavenumber(f) * p.pitch_y));
+  double lo = 0, hi = deg(5);  // golden-section maximum of the yz-plane VV pattern
+  auto v = [&](double t) { return std::norm(s.solve({t, deg(90)}, std::nullopt, {f})[0][Pol::VV]); };
+  for (int it = 0; it < 200; ++it) {
+    const double a = lo + 0.382 * (hi - lo), b = lo + 0.618 * (hi - lo);
+    (v(a) > v(b) ? hi : lo) = v(a) > v(b) ? b : a;
+  }
+  std::printf("squint at 80 GHz: %.4f deg (hand %.4f deg)\n", 0.5 * (lo + hi) * 180 / kPi, want * 180 / kPi);
+  EXPECT_NEAR(0.5 * (lo + hi), want, 1e-6);
+  EXPECT_NEAR(s.seriesFeedPhaseStep(kF), 0.0, 1e-12);
+}
+
+TEST(VaaLinearLines, PlacementRotatesAndShifts) {
+  LinearVaaParams p = lined();
+  const LinearVaaSolver tag(p);
+  Eigen::Affine3d xf = Eigen::Affine3d::Identity();
+  xf.linear() = Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()).toRotationMatrix();
+  xf.translation() = Vec3(1e-3, -2e-3, 3e-3);
+  const LinearVaaSolver placed(p, nullptr, xf);
+  // World direction (t, phi + 90 deg) is the tag's (t, phi); theta_hat maps to theta_hat, phi_hat to phi_hat.
+  for (Direction d : {Direction{deg(20), deg(10)}, Direction{deg(2), deg(80)}}) {
+    const Direction w{d.theta, d.phi + kPi / 2};
+    const auto a = tag.solve(d, std::nullopt, {kF})[0], b = placed.solve(w, std::nullopt, {kF})[0];
+    const Complex shift = std::polar(1.0, wavenumber(kF) * 2 * directionVector(w).dot(xf.translation()));
+    for (Pol pol : {Pol::VV, Pol::HH, Pol::VH})
+      EXPECT_NEAR(std::abs(b[pol] - a[pol] * shift), 0.0, 1e-9 * (std::abs(a[pol]) + 1e-12)) << d.theta;
+  }
+  Eigen::Affine3d scaled = Eigen::Affine3d::Identity();
+  scaled.scale(2.0);
+  EXPECT_THROW(LinearVaaSolver(p, nullptr, scaled), std::invalid_argument);
+  p.lines.lengths.pop_back();
+  EXPECT_THROW(LinearVaaSolver{p}, std::invalid_argument);
+}
+
+// ---------------------------------------------------------------- the spec and `tagforge rcs`
+
+#ifdef TAGFORGE_CLI
+class VaaLinearCli : public tagforge::test::TempDirTest {
+ protected:
+  VaaLinearCli() : TempDirTest("tagforge_vaal_") {}
+};
+
+TEST_F(VaaLinearCli, RcsMapFromTheCliMatchesTheSolverCalledDirectly) {
+  const std::string spec = std::string(TAGFORGE_SOURCE_DIR) + "/examples/vaa_linear_79ghz.json";
+  const geometry::Spec sp = geometry::loadSpec(spec);
+  const auto& tag = std::get<geometry::VaaLinearTagParams>(sp.shape);
+  const std::vector<double> freqs{78e9, 79e9, 80e9};
+  const std::vector<double> thetaDeg{0, 20, 40, 60}, phiDeg{0, 1, 90};
+  auto check = [&](const std::string& extra, const std::string& name, const Solver& direct) {
+    const tagforge::test::RunResult r = run("rcs " + spec + " --freq 78GHz:80GHz:1GHz --theta 0:60:20 --phi 0,1,90 " +
+                                            "--pol VV,HH,VH -o " + (dir_ / name).string() + " " + extra);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const RcsMap map = readRcsMap((dir_ / name).string());
+    EXPECT_EQ(map.meta.method, "vaa-linear");
+    ASSERT_EQ(map.meta.frequencies_hz.size(), 3u);
+    double peak = 0;
+    for (size_t ti = 0; ti < thetaDeg.size(); ++ti)
+      for (size_t pi = 0; pi < phiDeg.size(); ++pi) {
+        const auto a = direct.solve({deg(thetaDeg[ti]), deg(phiDeg[pi])}, std::nullopt, freqs);
+        for (size_t fi = 0; fi < freqs.size(); ++fi)
+          for (size_t k = 0; k < map.meta.pols.size(); ++k) {
+            const Complex want = a[fi][map.meta.pols[k]], got = map.at(fi, ti, pi, k);
+            peak = std::max(peak, std::abs(want));
+            EXPECT_NEAR(std::abs(got - want), 0.0, 1e-9 * std::abs(want) + 1e-15)
+                << extra << " f " << freqs[fi] << " theta " << thetaDeg[ti] << " phi " << phiDeg[pi] << ": CLI " << got
+                << " direct " << want;
+          }
+      }
+    EXPECT_GT(peak, 0.1);  // the 22 x 18 board: sigma ~ +5 dBsm at broadside
+  };
+  const LinearVaaSolver s0(linearVaaParams(tag, 0)), s1(linearVaaParams(tag, 1));
+  check("--no-structural", "m0.csv", s0);
+  check("--no-structural --method vaa --modulator-state 1", "m1.csv", s1);
+  // With the structural mode: the metal's SBR, as the planar path (rays at 1 per lambda keep it fast).
+  const geometry::Mesh mesh = geometry::buildSurface(sp);
+  const SbrSolver sbr(mesh, SbrOptions{1.0, 10, 0});
+  const LinearVaaSolver withStructure(linearVaaParams(tag, 0), &sbr, sp.worldFromShape);
+  check("--rays-per-lambda 1", "ms.csv", withStructure);
+  // The map differs from the antenna mode alone (the board's specular lobe at broadside).
+  const RcsMap a = readRcsMap((dir_ / "m0.csv").string()), b = readRcsMap((dir_ / "ms.csv").string());
+  EXPECT_GT(std::abs(b.at(1, 0, 0, 0) - a.at(1, 0, 0, 0)), 1e-3 * std::abs(a.at(1, 0, 0, 0)));
+}
+
+TEST_F(VaaLinearCli, MeshWritesTheTagAndBadSpecsExitTwo) {
+  const std::string spec = std::string(TAGFORGE_SOURCE_DIR) + "/examples/vaa_linear_79ghz.json";
+  const tagforge::test::RunResult r = run("mesh " + spec + " -o " + (dir_ / "t.stl").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_EQ(j["tag"]["type"], "vaa_linear_tag");
+  EXPECT_EQ(j["tag"]["pairs"].size(), 11u);
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "t.stl"));
+  const auto bad = write("bad.json", R"({"type": "vaa_linear_tag", "n": 7})");
+  const tagforge::test::RunResult e =
+      run("rcs " + bad.string() + " --freq 79GHz --theta 0 -o " + (dir_ / "x.csv").string());
+  EXPECT_EQ(e.code, 2);
+  EXPECT_NE(e.err.find(bad.string() + ": /n: "), std::string::npos) << e.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "x.csv"));
+}
+#endif
