@@ -247,7 +247,7 @@ TEST(VaaLinearLines, LossEntersOncePerPath) {
   const double ac = std::sqrt(kPi * kF * kMu0 / l.conductivity) / (l.line_impedance * l.line_width);
   EXPECT_NEAR_REL(lossy.lineAttenuation(kF), ad + ac, 1e-12);
   double mean = 0;
-  for (double len : l.lengths) mean += std::exp(-(ad + ac) * len) / l.lengths.size();
+  for (double len : l.lengths) mean += std::exp(-(ad + ac) * len) / static_cast<double>(l.lengths.size());
   // At f0 the lines are in phase (whole lambda_g apart): sigma ratio = (mean e^{-alpha L_p})^2, i.e.
   // every path crosses one line once.
   const double ratio = std::norm(broadsideVV(lossy, kF)) / std::norm(broadsideVV(ideal, kF));
@@ -271,13 +271,13 @@ TEST(VaaLinearLines, DispersionPhaseDriftBetweenPairsAcrossTheBand) {
     for (size_t q = 0; q < 4; ++q) {
       // Constant eps_eff: pair q drifts by -2 pi q (f/f0 - 1) from the innermost pair.
       const Complex rel = none.lineTransmission(q, f) / none.lineTransmission(0, f);
-      const double want = -2 * kPi * q * (f / kF - 1);
+      const double want = -2 * kPi * static_cast<double>(q) * (f / kF - 1);
       EXPECT_NEAR(std::arg(rel * std::polar(1.0, -want)), 0.0, 1e-9) << f << " " << q;
       t.push_back(none.lineTransmission(q, f));
       // Kirschning-Jansen: beta(f) from the solver's eps_eff(f) (meets lambda_g at f0), larger drift above f0.
       const double bkj = 2 * kPi * f * std::sqrt(kj.lineEpsEff(f)) / kC0;
       const Complex relKj = kj.lineTransmission(q, f) / kj.lineTransmission(0, f);
-      EXPECT_NEAR(std::arg(relKj * std::polar(1.0, bkj * q * p.lines.lambda_g)), 0.0, 1e-9) << f << " " << q;
+      EXPECT_NEAR(std::arg(relKj * std::polar(1.0, bkj * static_cast<double>(q) * p.lines.lambda_g)), 0.0, 1e-9) << f << " " << q;
     }
     EXPECT_NEAR_REL(std::abs(broadsideVV(none, f)), std::abs(handBroadside(p, f, t)), 1e-9) << f;
   }
@@ -310,9 +310,17 @@ TEST(VaaLinearLines, MismatchReducesTheBandEdges) {
     const Complex want = handBroadside(p, f, t) + (kC0 / f) / std::sqrt(4 * kPi) * p.element_gain * p.k * 8.0 * gl;
     const Complex got = broadsideVV(mm, f);
     EXPECT_NEAR(std::abs(got - want), 0.0, 1e-9 * std::abs(want)) << f;
-    std::printf("f = %.0f GHz: |Gamma| = %.3f, mismatched / matched %.2f dB\n", f * 1e-9, std::abs(g),
+    // In the retro-directive plane where 2 k0 pitch_x sin t = pi/2 (about 15 deg) the self term of
+    // the 8 columns sums to 0: the retro response loses exactly (1 - |G|^2)^2. (At broadside the self
+    // term is a coherent specular term and can raise sigma.)
+    const Direction d{std::asin(0.5 * kPi / (2 * wavenumber(f) * mm.params().pitch_x)), 0};
+    const double r = std::norm(mm.solve(d, std::nullopt, {f})[0][Pol::HH]) /
+                     std::norm(matched.solve(d, std::nullopt, {f})[0][Pol::HH]);
+    std::printf("f = %.0f GHz: |Gamma| = %.3f, retro (%.1f deg) mismatched / matched %.2f dB, broadside %.2f dB\n",
+                f * 1e-9, std::abs(g), d.theta * 180 / kPi, 10 * std::log10(r),
                 10 * std::log10(std::norm(got) / std::norm(broadsideVV(matched, f))));
-    EXPECT_LT(std::norm(got), std::norm(broadsideVV(matched, f))) << f;
+    EXPECT_NEAR_REL(r, std::pow(1 - std::norm(g), 2), 1e-9) << f;
+    EXPECT_LT(r, 0.6) << f;
   }
 }
 
