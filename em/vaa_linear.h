@@ -11,9 +11,9 @@
 // Antenna mode (CONVENTIONS normalisation, sigma = |s|^2):
 //   P(r)  = p(r) AF(r) / sqrt(k),   AF(r) = sum_j exp(j k0 r . y_j y_hat)   (column pattern vector;
 //           |P|^2 = column gain, k G_el at broadside: a lossless equal-split in-phase feed)
-//   s_pq  = lambda / sqrt(4 pi) * T * (P(r_o) . u_p)(P(r_r) . e_q) * sum_i exp(j k0 (r_r . x_i + r_o . x_{n-1-i}))
-// Monostatically the sum is n (retro-directive in x), so
-//   sigma(theta, phi) = lambda^2 / (4 pi) n^2 T^2 G_el(r)^2 |AF(r)|^4 / k^2,
+//   s_pq  = lambda / sqrt(4 pi) * (P(r_o) . u_p)(P(r_r) . e_q) * sum_i T_pair(i) exp(j k0 (r_r . x_i + r_o . x_{n-1-i}))
+// Monostatically with equal T the sum is n T (retro-directive in x), so
+//   sigma(theta, phi) = lambda^2 / (4 pi) n^2 |T|^2 G_el(r)^2 |AF(r)|^4 / k^2,
 // at broadside 4 pi (n k A_e)^2 / lambda^2 (the plate formula with the array's effective area).
 //
 // Element: p(r) = sqrt(G0 cos^q theta) u(r), upper hemisphere only; u = the element's
