@@ -159,8 +159,8 @@ double VaaSolver::kjEpsEff(double freq_hz) const {
 }
 
 double VaaSolver::lineEpsEff(double freq_hz) const {
-  if (options_.dispersion == VaaDispersion::None) return epsEff0_;
-  return epsCal_ * kjEpsEff(freq_hz);
+  return em::lineEpsEff(lineOf(layout_.params, options_.conductivity), epsEff0_, layout_.params.frequency,
+                        options_.dispersion == VaaDispersion::KirschningJansen, freq_hz);
 }
 
 double VaaSolver::lineBeta(double freq_hz) const { return em::lineBeta(freq_hz, lineEpsEff(freq_hz)); }
