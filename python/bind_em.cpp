@@ -7,7 +7,7 @@
 // | theta_deg       | deg  | required         | [0, 180]; numbers or "0:90:1"        |
 // | phi_deg         | deg  | 0                | numbers or "-30:30:5"                |
 // | pols            | -    | "VV,HH,VH,HV"    | list or comma string of VV HH VH HV  |
-// | method          | -    | "auto"           | auto (vaa for a vaa_tag spec, else sbr), sbr, po, vaa |
+// | method          | -    | "auto"           | auto (vaa for a vaa_tag / vaa_linear_tag spec, else sbr), sbr, po, vaa |
 // | rays_per_lambda | -    | 10               | [1, 100]                             |
 // | max_bounces     | -    | 10               | [1, 50]                              |
 // | bistatic_deg    | deg  | None             | (theta_s, phi_s) of the receiver     |
@@ -25,6 +25,7 @@
 #include "em/rcs_map.h"
 #include "em/sbr.h"
 #include "em/sweep.h"
+#include "em/vaa_linear.h"
 #include "em/vaa_model.h"
 #include "python/convert.h"
 #include "python/mesh_arg.h"
@@ -147,11 +148,13 @@ RcsMap runRcs(const pyb::object& input, const pyb::object& freqObj, const pyb::o
   }
   if (in.surface.empty()) throw InputError(in.input, "", "the geometry has no faces");
   const geometry::VaaTagParams* vaa = in.spec ? std::get_if<geometry::VaaTagParams>(&in.spec->shape) : nullptr;
-  if (method == "auto") method = vaa ? "vaa" : "sbr";
+  const auto* vaaLinear = in.spec ? std::get_if<geometry::VaaLinearTagParams>(&in.spec->shape) : nullptr;
+  if (method == "auto") method = vaa || vaaLinear ? "vaa" : "sbr";
   if (method != "sbr" && method != "po" && method != "vaa")
     throw InputError("method", "", "expected auto, sbr, po or vaa, got \"" + method + "\"");
-  if (method == "vaa" && !vaa)
-    throw InputError(in.input, "/type", "method vaa needs a vaa_tag spec (the antenna mode comes from its pair table)");
+  if (method == "vaa" && !vaa && !vaaLinear)
+    throw InputError(in.input, "/type",
+                     "method vaa needs a vaa_tag spec or a vaa_linear_tag spec (the antenna mode comes from its pair table)");
   const double fmax = *std::max_element(spec.freqs_hz.begin(), spec.freqs_hz.end());
 
   SweepResult r;
@@ -163,7 +166,10 @@ RcsMap runRcs(const pyb::object& input, const pyb::object& freqObj, const pyb::o
       solver = std::make_unique<PoSolver>(in.surface, PoOptions{kSpeedOfLight / fmax / 4, 0});
     } else {
       structural = std::make_unique<SbrSolver>(in.surface, SbrOptions{raysPerLambda, maxBounces, 0});
-      if (method == "vaa") {
+      if (method == "vaa" && vaaLinear) {  // as `tagforge rcs` (cli/cmd_rcs.cpp)
+        solver = std::make_unique<LinearVaaSolver>(linearVaaParams(*vaaLinear, modulatorState),
+                                                   structuralOn ? structural.get() : nullptr, in.spec->worldFromShape);
+      } else if (method == "vaa") {
         VaaOptions vo;
         vo.modulator_state = modulatorState;
         solver = std::make_unique<VaaSolver>(*vaa, vo, structuralOn ? structural.get() : nullptr, in.spec->worldFromShape);
