@@ -448,3 +448,16 @@ TEST_F(VaaLinearCli, MeshWritesTheTagAndBadSpecsExitTwo) {
   EXPECT_FALSE(std::filesystem::exists(dir_ / "x.csv"));
 }
 #endif
+
+TEST(VaaLinearLines, ElementEfficiencyEntersTwice) {
+  // Received and re-radiated through the same kind of element: sigma scales by efficiency^2.
+  LinearVaaParams p = lined();
+  p.lines.mismatch = false;
+  const LinearVaaSolver full(p);
+  p.efficiency = 0.7;
+  const LinearVaaSolver lossy(p);
+  for (double f : {78e9, 80e9})
+    EXPECT_NEAR_REL(std::norm(lossy.solve({deg(20), 0}, std::nullopt, {f})[0][Pol::HH]),
+                    0.49 * std::norm(full.solve({deg(20), 0}, std::nullopt, {f})[0][Pol::HH]), 1e-12)
+        << f;
+}
