@@ -243,6 +243,36 @@ Mesh toMesh(DoubleMesh sm, const std::string& part) {
   return m;
 }
 
+// CGAL's corefinement visits intersecting boxes in address order, so the same union comes out
+// with its vertices and triangles in an order that depends on the heap history of the process
+// (1 vs 2 OpenMP threads earlier in a `design` run gave three orders of one triangle set). Sorting
+// vertices lexicographically, starting each triangle at its smallest vertex (orientation kept)
+// and sorting the triangles makes the written solid a function of the geometry only.
+void canonicalOrder(Mesh& m) {
+  std::vector<uint32_t> order(m.vertices.size());
+  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  const auto key = [&](uint32_t i) { return std::array<double, 3>{m.vertices[i].x(), m.vertices[i].y(), m.vertices[i].z()}; };
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return key(a) < key(b); });
+  std::vector<uint32_t> newId(order.size());
+  std::vector<Vec3> verts(order.size());
+  for (uint32_t i = 0; i < order.size(); ++i) {
+    newId[order[i]] = i;
+    verts[i] = m.vertices[order[i]];
+  }
+  std::vector<std::pair<std::array<uint32_t, 3>, uint32_t>> tris(m.triangles.size());
+  for (size_t t = 0; t < m.triangles.size(); ++t) {
+    std::array<uint32_t, 3> v{newId[m.triangles[t][0]], newId[m.triangles[t][1]], newId[m.triangles[t][2]]};
+    std::rotate(v.begin(), std::min_element(v.begin(), v.end()), v.end());
+    tris[t] = {v, m.triPart[t]};
+  }
+  std::sort(tris.begin(), tris.end());
+  m.vertices = std::move(verts);
+  for (size_t t = 0; t < tris.size(); ++t) {
+    m.triangles[t] = tris[t].first;
+    m.triPart[t] = tris[t].second;
+  }
+}
+
 // Enclosed volume from the rounded points (relative error ~1e-15; PMP::volume on lazy-exact
 // points can cost more than a corefinement).
 double roundedVolume(const ExactMesh& sm) {
@@ -609,6 +639,7 @@ Mesh finish(const ExactMesh& exact, double tol, double diag, SolidReport& report
                (failure.empty() ? std::string() : "; " + failure));
     if (failure.empty()) {
       report = r;
+      canonicalOrder(mesh);
       return mesh;
     }
     if (attempt == 1) spots = badSpots(rounded);
