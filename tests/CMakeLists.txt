@@ -1,14 +1,29 @@
 include(GoogleTest)
 
+# Test code is mostly assertions and set-up around library calls (the libraries keep -O3): in
+# Release it is compiled at -O1, which cuts its compile time by ~30 % (a third of a clean build on
+# the 2-core CI machine) and leaves test run time unchanged. A test source that computes heavily
+# itself (e.g. tests/em/ipo_reference.cpp) asks for -O3 back with tagforge_test_source_optimized().
+option(TAGFORGE_TESTS_O1 "Compile the test code at -O1 in optimised builds" ON)
+
 # One GoogleTest executable per layer: NAME, LIBS (linked privately) and SOURCES; every test gets
 # TAGFORGE_SOURCE_DIR and is registered with ctest.
 function(tagforge_add_tests name)
   cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  if(TAGFORGE_TESTS_O1)
+    target_compile_options(${name} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
+  endif()
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main tagforge::warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE TAGFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+function(tagforge_test_source_optimized)
+  if(TAGFORGE_TESTS_O1)
+    set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
+  endif()
 endfunction()
 
 tagforge_add_tests(tagforge_tests_geometry
@@ -45,6 +60,7 @@ tagforge_add_tests(tagforge_tests_em
     em/vaa_linear_test.cpp
     em/compare_test.cpp
     em/vaa_model_test.cpp)
+tagforge_test_source_optimized(em/ipo_reference.cpp)
 # [vaa] the linear VAA's CLI test runs `tagforge rcs` and compares with the solver called directly.
 target_compile_definitions(tagforge_tests_em PRIVATE TAGFORGE_CLI="$<TARGET_FILE:tagforge>")
 add_dependencies(tagforge_tests_em tagforge)
