@@ -1,8 +1,10 @@
 // Microstrip line and element-port formulas of the Van Atta solvers. Sources: em/vaa_line.h.
 #include "em/vaa_line.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include "em/po.h"
 #include "geometry/vaa_tag.h"
 
 namespace tagforge::em {
@@ -55,18 +57,61 @@ Complex rlcReflection(double freq_hz, double f0_hz, double q, double z0) {
   return (z - z0) / (z + z0);
 }
 
-Complex portLoadReflection(Complex gamma, double z0) {
-  const Complex zin = z0 * (1.0 + gamma) / (1.0 - gamma);
-  return (z0 - std::conj(zin)) / (z0 + zin);
+Complex antennaImpedance(Complex gamma, double z0) { return z0 * (1.0 + gamma) / (1.0 - gamma); }
+
+Complex shortReflection(Complex za) {
+  // Power-wave reflection of Z_L = 0 referenced to Z_A: (Z_L - Z_A*) / (Z_L + Z_A).
+  return -std::conj(za) / za;
 }
 
-Complex modulatorFactor(int state, double phase_deg, const std::array<double, 2>& loss_db) {
-  const double amp = std::pow(10.0, -loss_db[static_cast<size_t>(state)] / 20.0);
-  return amp * std::polar(1.0, -state * phase_deg * kPi / 180.0);
+Complex pairElectricalLength(double alpha, double beta, double len, int state, double phase_deg,
+                             const std::array<double, 2>& loss_db) {
+  const double modLossNp = loss_db[static_cast<size_t>(state)] * std::log(10.0) / 20.0;
+  return Complex(alpha, beta) * len + Complex(modLossNp, state * phase_deg * kPi / 180.0);
 }
 
-Complex lineThrough(double alpha, double beta, double len, Complex gamma, Complex modulator) {
-  return std::exp(-Complex(alpha, beta) * len) * (1.0 - std::norm(gamma)) * modulator;
+std::array<Complex, 2> pairNetwork(Complex theta, double z0, Complex za) {
+  // Even mode: the half line open at the middle, Z_e = Z0 coth(theta/2); odd mode: shorted,
+  // Z_o = Z0 tanh(theta/2); G = (Z - Z_A*)/(Z + Z_A), S11 = (G_e + G_o)/2, S21 = (G_e - G_o)/2.
+  const Complex zac = std::conj(za);
+  const Complex ch = std::cosh(0.5 * theta), sh = std::sinh(0.5 * theta);
+  // Written without coth/tanh: no pole when theta/2 is a multiple of j pi (whole-lambda_g lines).
+  const Complex ge = (z0 * ch - zac * sh) / (z0 * ch + za * sh);
+  const Complex go = (z0 * sh - zac * ch) / (z0 * sh + za * ch);
+  return {0.5 * (ge + go), 0.5 * (ge - go)};
+}
+
+Complex broadsidePlateAmplitude(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double z, const Vec3& e,
+                                double freq_hz) {
+  // The PO facet formula itself, so the phase convention is the one of a PO structural solver.
+  const Vec3 a(lo.x(), lo.y(), z), b(hi.x(), lo.y(), z), c(hi.x(), hi.y(), z), d(lo.x(), hi.y(), z);
+  const Vec3 n = Vec3::UnitZ(), kInc = -Vec3::UnitZ();
+  const double k = wavenumber(freq_hz);
+  return poFacetAmplitude(a, b, c, n, k, kInc, e, n, e) + poFacetAmplitude(a, c, d, n, k, kInc, e, n, e);
+}
+
+Complex absorptionPhase(Complex plate_part, Complex gamma_sc) { return (plate_part / std::abs(plate_part)) / gamma_sc; }
+
+Direction tagDirection(const Eigen::Matrix3d& rot, const Direction& world) {
+  const Vec3 rt = rot.transpose() * directionVector(world);
+  Direction dt{std::acos(std::max(-1.0, std::min(1.0, rt.z()))), std::atan2(rt.y(), rt.x())};
+  if (std::hypot(rt.x(), rt.y()) < 1e-12) dt.phi = 0.0;
+  return dt;
+}
+
+std::array<double, 2> worldPatternVector(const Eigen::Matrix3d& rot, const Direction& world, const Direction& tagDir,
+                                         const std::array<double, 2>& p) {
+  const Vec3 pw = rot * (p[0] * thetaHat(tagDir) + p[1] * phiHat(tagDir));
+  return {pw.dot(thetaHat(world)), pw.dot(phiHat(world))};
+}
+
+Amplitudes projectPattern(Complex c, const std::array<double, 2>& tx, const std::array<double, 2>& rx) {
+  Amplitudes a;
+  a[Pol::VV] = c * tx[0] * rx[0];
+  a[Pol::HH] = c * tx[1] * rx[1];
+  a[Pol::VH] = c * tx[0] * rx[1];
+  a[Pol::HV] = c * tx[1] * rx[0];
+  return a;
 }
 
 }  // namespace tagforge::em

@@ -1,7 +1,8 @@
 #pragma once
-// Microstrip line and element-port formulas shared by the Van Atta solvers (em/vaa_model.h,
-// planar; em/vaa_linear.h, linear). Free functions on a substrate/line description; SI units.
-// Formulas and sources: docs/em-vaa.md, section "Lines".
+// Microstrip line, element-port and pair-network formulas shared by the Van Atta solvers
+// (em/vaa_model.h, planar; em/vaa_linear.h, linear), and the pieces of their structural-mode
+// convention (short reflection, broadside absorption phase) and world-frame pattern rotation.
+// Free functions; SI units. Formulas and sources: docs/em-vaa.md, sections "Lines" and "Structural mode".
 //
 // | field (MicrostripLine) | unit | meaning |
 // |------------------------|------|---------|
@@ -12,6 +13,8 @@
 // | impedance              | ohm  | characteristic impedance Z0 (conductor loss R_s / (Z0 W)) |
 // | conductivity           | S/m  | strip conductor (5.8e7: copper) |
 #include <array>
+
+#include <Eigen/Core>
 
 #include "em/types.h"
 
@@ -45,13 +48,36 @@ double jacksonPatchQ(double er, double h, double patch_width, double patch_lengt
 // Reflection of the element port: parallel RLC resonant at f0, R = z0 (matched at f0), loaded Q:
 // Z_in = z0 / (1 + j Q (f/f0 - f0/f)), Gamma = (Z_in - z0)/(Z_in + z0).
 Complex rlcReflection(double freq_hz, double f0_hz, double q, double z0);
-// Reflection seen by the received wave at the port (the self term): the antenna's load is z0,
-// Gamma_L = (z0 - Z_in*) / (z0 + Z_in) with Z_in from gamma.
-Complex portLoadReflection(Complex gamma, double z0);
-// Modulator (switch in the line): 10^(-loss_db[state]/20) e^{-j state phase}; state 0 or 1.
-Complex modulatorFactor(int state, double phase_deg, const std::array<double, 2>& loss_db);
-// Through transmission of a line of length len: e^{-(alpha + j beta) len} (1 - |gamma|^2) modulator
-// (both ends mismatched by gamma; multiple reflections on the line neglected).
-Complex lineThrough(double alpha, double beta, double len, Complex gamma, Complex modulator);
+// Element impedance Z_A = z0 (1 + gamma) / (1 - gamma) from its port reflection gamma (referenced to z0).
+Complex antennaImpedance(Complex gamma, double z0);
+// Power-wave reflection of a short at the element port, referenced to Z_A: -Z_A* / Z_A (-1 when matched).
+Complex shortReflection(Complex za);
+// Electrical length theta of a pair's line with the modulator folded in:
+// (alpha + j beta) len + IL_state ln(10)/20 + j state phase (state 0 or 1).
+Complex pairElectricalLength(double alpha, double beta, double len, int state, double phase_deg,
+                             const std::array<double, 2>& loss_db);
+// A line (Z0 = z0, electrical length theta) between two element ports of impedance za, as a
+// symmetric 2-port with power waves referenced to za (Kurokawa): {S11, S21} from the even (half
+// line open at the middle) and odd (shorted) modes. Exact (all multiple reflections), passive;
+// S11 = 0, S21 = exp(-theta) when za = z0.
+std::array<Complex, 2> pairNetwork(Complex theta, double z0, Complex za);
+// PO amplitude (em/po.h poFacetAmplitude) of the PEC rectangle [lo, hi] x {z} (normal +z), lit
+// and seen from +z (broadside), both polarizations along the unit vector e (in the plane).
+Complex broadsidePlateAmplitude(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double z, const Vec3& e,
+                                double freq_hz);
+// Antenna phase reference from the broadside absorption condition: -Gamma_sc A s_self(0) is
+// anti-parallel to the plate part s_plate (s_self's broadside pattern product real > 0):
+// A = (s_plate / |s_plate|) / Gamma_sc, |A| = 1.
+Complex absorptionPhase(Complex plate_part, Complex gamma_sc);
+
+// World-frame placement (rot = world from tag, a rotation): the tag-frame direction of a world
+// direction (phi = 0 on the tag normal), and a tag-frame pattern vector p (theta_hat, phi_hat
+// components at tagDir) rotated back and projected on the world theta_hat / phi_hat at world.
+Direction tagDirection(const Eigen::Matrix3d& rot, const Direction& world);
+std::array<double, 2> worldPatternVector(const Eigen::Matrix3d& rot, const Direction& world, const Direction& tagDir,
+                                         const std::array<double, 2>& p);
+// The four polarization components c (tx . u_p)(rx . e_q) of a scalar c and the world pattern
+// vectors at the observer (tx) and the radar (rx).
+Amplitudes projectPattern(Complex c, const std::array<double, 2>& tx, const std::array<double, 2>& rx);
 
 }  // namespace tagforge::em

@@ -1,4 +1,4 @@
-// Linear Van Atta array antenna mode. Formulas: em/vaa_linear.h and docs/em-vaa.md.
+// Linear Van Atta array: antenna mode and structural convention. Formulas: em/vaa_linear.h and docs/em-vaa.md.
 #include "em/vaa_linear.h"
 
 #include <algorithm>
@@ -55,7 +55,6 @@ LinearVaaSolver::LinearVaaSolver(const LinearVaaParams& params, const Solver* st
   shift_ = worldFromTag.translation();
   if (!(rot_.transpose() * rot_).isApprox(Eigen::Matrix3d::Identity(), 1e-9) || rot_.determinant() < 0)
     throw std::invalid_argument("LinearVaaSolver: worldFromTag must be a rotation plus a translation");
-  placed_ = !worldFromTag.isApprox(Eigen::Affine3d::Identity(), 0.0);
   require(p_.frequency > 0, "frequency must be > 0");
   require(p_.n >= 2 && p_.n % 2 == 0, "n (columns) must be even and >= 2");
   require(p_.k >= 1, "k (patches per column) must be >= 1");
@@ -121,12 +120,37 @@ double LinearVaaSolver::seriesFeedPhaseStep(double freq_hz) const {
   return lineBeta(freq_hz, lineEpsEff(freq_hz)) * p_.lines.lambda_g - 2 * kPi;
 }
 
-Complex LinearVaaSolver::lineTransmission(size_t pair, double freq_hz) const {
-  const Complex mod = modulatorFactor(p_.modulator_state, p_.modulator_phase_deg, p_.modulator_loss_db) *
-                      std::pow(10.0, -p_.line_loss_db / 20.0);
-  if (!p_.lines.enabled) return mod;
-  return lineThrough(lineAttenuation(freq_hz), lineBeta(freq_hz, lineEpsEff(freq_hz)), p_.lines.lengths.at(pair),
-                     elementReflection(freq_hz), mod);
+Complex LinearVaaSolver::elementImpedance(double freq_hz) const {
+  return antennaImpedance(elementReflection(freq_hz), p_.lines.line_impedance);
+}
+
+std::array<Complex, 2> LinearVaaSolver::pairNetwork(size_t pair, double freq_hz) const {
+  const LinearVaaLines& l = p_.lines;
+  const double beta = l.enabled ? lineBeta(freq_hz, lineEpsEff(freq_hz)) : 0.0;
+  const double len = l.enabled ? l.lengths.at(pair) : 0.0;
+  const Complex theta = pairElectricalLength(lineAttenuation(freq_hz), beta, len, p_.modulator_state,
+                                             p_.modulator_phase_deg, p_.modulator_loss_db) +
+                        p_.line_loss_db * std::log(10.0) / 20.0;
+  return em::pairNetwork(theta, l.line_impedance, elementImpedance(freq_hz));
+}
+
+Complex LinearVaaSolver::lineTransmission(size_t pair, double freq_hz) const { return pairNetwork(pair, freq_hz)[1]; }
+
+Complex LinearVaaSolver::portReflection(size_t pair, double freq_hz) const { return pairNetwork(pair, freq_hz)[0]; }
+
+Complex LinearVaaSolver::shortReflection(double freq_hz) const { return em::shortReflection(elementImpedance(freq_hz)); }
+
+Complex LinearVaaSolver::platePartBroadside(double freq_hz) const {
+  const Eigen::Vector2d hi(0.5 * boardWidth(), 0.5 * boardHeight());
+  const Vec3 e = p_.polarization == LinearVaaPolarization::X ? Vec3::UnitX() : Vec3::UnitY();
+  return broadsidePlateAmplitude(-hi, hi, -p_.lines.substrate_thickness, e, freq_hz);
+}
+
+Complex LinearVaaSolver::antennaPhase(double freq_hz) const {
+  if (p_.antenna_phase_deg) return std::polar(1.0, *p_.antenna_phase_deg * kPi / 180.0);
+  // The co-pol broadside pattern product of the self term, |P(0)|^2 = |AF(0)|^2 G0 / k with AF(0)
+  // real, is > 0: A only has to turn -Gamma_sc against the plate part.
+  return absorptionPhase(platePartBroadside(freq_hz), shortReflection(freq_hz));
 }
 
 double LinearVaaSolver::elementBroadsideGain(double freq_hz) const {
@@ -163,22 +187,6 @@ Complex LinearVaaSolver::columnArrayFactor(const Direction& d, double freq_hz) c
   return af;
 }
 
-Direction LinearVaaSolver::toTag(const Direction& world) const {
-  if (!placed_) return world;
-  const Vec3 rt = rot_.transpose() * directionVector(world);
-  Direction dt{std::acos(std::max(-1.0, std::min(1.0, rt.z()))), std::atan2(rt.y(), rt.x())};
-  if (std::hypot(rt.x(), rt.y()) < 1e-12) dt.phi = 0.0;
-  return dt;
-}
-
-std::array<double, 2> LinearVaaSolver::worldPattern(const Direction& world, double freq_hz) const {
-  if (!placed_) return elementPattern(world, freq_hz);
-  const Direction dt = toTag(world);
-  const auto e = elementPattern(dt, freq_hz);
-  const Vec3 v = rot_ * (e[0] * thetaHat(dt) + e[1] * phiHat(dt));
-  return {v.dot(thetaHat(world)), v.dot(phiHat(world))};
-}
-
 double LinearVaaSolver::twoWayColumnFactor(int k, double psi) {
   const double s = std::sin(0.5 * psi);
   const double a = std::abs(s) < 1e-15 ? 1.0 : std::sin(0.5 * k * psi) / (k * s);
@@ -197,47 +205,56 @@ double LinearVaaSolver::twoWayBeamwidth(int k, double pitch_y, double freq_hz) {
   return sinT >= 1 ? kPi : 2 * std::asin(sinT);
 }
 
-std::vector<Amplitudes> LinearVaaSolver::antennaMode(const Direction& radar, const std::optional<Direction>& observer,
-                                                     const std::vector<double>& freqs_hz) const {
+std::vector<Amplitudes> LinearVaaSolver::terms(const Direction& radar, const std::optional<Direction>& observer,
+                                               const std::vector<double>& freqs_hz, bool antenna, bool selfTerm) const {
   const Direction obs = observer.value_or(radar);
-  const Direction radarT = toTag(radar), obsT = toTag(obs);
+  const Direction radarT = tagDirection(rot_, radar), obsT = tagDirection(rot_, obs);
   const Vec3 rr = directionVector(radarT), ro = directionVector(obsT);  // tag frame
   // The translation adds the same path to every element: k0 (r_r + r_o) . shift (world frame).
-  const double shiftPath = placed_ ? (directionVector(radar) + directionVector(obs)).dot(shift_) : 0.0;
+  const double shiftPath = (directionVector(radar) + directionVector(obs)).dot(shift_);
   std::vector<Amplitudes> out(freqs_hz.size());
   for (size_t fi = 0; fi < freqs_hz.size(); ++fi) {
     const double f = freqs_hz[fi];
     const double k0 = wavenumber(f), lambda = kC0 / f;
-    const auto er = worldPattern(radar, f);
-    const auto eo = worldPattern(obs, f);
+    const auto er = worldPatternVector(rot_, radar, radarT, elementPattern(radarT, f));
+    const auto eo = worldPatternVector(rot_, obs, obsT, elementPattern(obsT, f));
     if ((er[0] == 0 && er[1] == 0) || (eo[0] == 0 && eo[1] == 0)) continue;
-    const Complex gamma = elementReflection(f);
-    const Complex gl = gamma != Complex(0.0, 0.0) ? portLoadReflection(gamma, p_.lines.line_impedance) : Complex(0.0, 0.0);
-    std::vector<Complex> t(static_cast<size_t>(p_.n / 2));
-    for (size_t q = 0; q < t.size(); ++q) t[q] = lineTransmission(q, f);
-    // Column i at x_i is joined to column n-1-i at -x_i, through pair |i - (n-1)/2| - 1/2.
+    std::vector<std::array<Complex, 2>> net(static_cast<size_t>(p_.n / 2));
+    if (antenna)
+      for (size_t q = 0; q < net.size(); ++q) net[q] = pairNetwork(q, f);
+    const Complex gsc = selfTerm ? shortReflection(f) : Complex(0.0, 0.0);
+    // Column i at x_i is joined to column n-1-i at -x_i, through pair |i - (n-1)/2| - 1/2: the
+    // through term (S21) and the part reflected back into its own port (S11); the short-to-matched
+    // term -Gamma_sc times the plain self re-radiation.
     Complex sum(0.0, 0.0);
     for (int i = 0; i < p_.n; ++i) {
       const double x = (i - 0.5 * (p_.n - 1)) * p_.pitch_x;
       const size_t pair = static_cast<size_t>(i < p_.n / 2 ? p_.n / 2 - 1 - i : i - p_.n / 2);
-      sum += t[pair] * std::polar(1.0, k0 * (rr.x() * x - ro.x() * x));
-      if (gl != Complex(0.0, 0.0)) sum += gl * std::polar(1.0, k0 * (rr.x() + ro.x()) * x);
+      const Complex self = std::polar(1.0, k0 * (rr.x() + ro.x()) * x);
+      if (antenna) sum += net[pair][1] * std::polar(1.0, k0 * (rr.x() - ro.x()) * x) + net[pair][0] * self;
+      if (selfTerm) sum -= gsc * self;
     }
-    if (placed_) sum *= std::polar(1.0, k0 * shiftPath);
-    const Complex c = lambda / std::sqrt(4 * kPi) * sum * columnArrayFactor(radarT, f) * columnArrayFactor(obsT, f) /
-                      static_cast<double>(p_.k);
-    Amplitudes& a = out[fi];
-    a[Pol::VV] = c * eo[0] * er[0];
-    a[Pol::HH] = c * eo[1] * er[1];
-    a[Pol::VH] = c * eo[0] * er[1];
-    a[Pol::HV] = c * eo[1] * er[0];
+    sum *= std::polar(1.0, k0 * shiftPath);
+    const Complex c = lambda / std::sqrt(4 * kPi) * antennaPhase(f) * sum * columnArrayFactor(radarT, f) *
+                      columnArrayFactor(obsT, f) / static_cast<double>(p_.k);
+    out[fi] = projectPattern(c, eo, er);
   }
   return out;
 }
 
+std::vector<Amplitudes> LinearVaaSolver::antennaMode(const Direction& radar, const std::optional<Direction>& observer,
+                                                     const std::vector<double>& freqs_hz) const {
+  return terms(radar, observer, freqs_hz, true, false);
+}
+
+std::vector<Amplitudes> LinearVaaSolver::shortToMatched(const Direction& radar, const std::optional<Direction>& observer,
+                                                        const std::vector<double>& freqs_hz) const {
+  return terms(radar, observer, freqs_hz, false, true);
+}
+
 std::vector<Amplitudes> LinearVaaSolver::solve(const Direction& radar, const std::optional<Direction>& observer,
                                                const std::vector<double>& freqs_hz, SolveStats* stats) const {
-  auto out = antennaMode(radar, observer, freqs_hz);
+  auto out = terms(radar, observer, freqs_hz, true, structural_ && p_.structural_shorted);
   if (stats) stats->rays += static_cast<size_t>(p_.n * p_.k) * freqs_hz.size();
   if (structural_) {
     const auto st = structural_->solve(radar, observer, freqs_hz, stats);

@@ -3,7 +3,10 @@
 // (non-retro-directive) in-phase line of k patches along y (series-fed, or one tall element when
 // k = 1), columns joined centrosymmetrically in x only (column i <-> column n-1-i). The array is
 // retro-directive in the xz-plane and has a narrow fixed beam in the yz-plane. Antenna mode
-// plus an optional structural mode. Formulas and checks: docs/em-vaa.md, section "Linear Van Atta array".
+// plus an optional structural mode, with the planar solver's physics (em/vaa_model.h): the pair
+// line as the exact passive 2-port, the structural solver = the metal with the ports shorted
+// (short-to-matched self term) and the antenna phase reference from the broadside absorption
+// condition (em/vaa_line.h). Formulas and checks: docs/em-vaa.md, section "Linear Van Atta array".
 //
 // Tag frame: board centred on the origin, normal +z; column i at x_i = (i - (n-1)/2) pitch_x,
 // patch j of a column at y_j = (j - (k-1)/2) pitch_y, all in z = 0.
@@ -11,8 +14,16 @@
 // Antenna mode (CONVENTIONS normalisation, sigma = |s|^2):
 //   P(r)  = p(r) AF(r) / sqrt(k),   AF(r) = sum_j exp(j k0 r . y_j y_hat)   (column pattern vector;
 //           |P|^2 = column gain, k G_el at broadside: a lossless equal-split in-phase feed)
-//   s_pq  = lambda / sqrt(4 pi) * (P(r_o) . u_p)(P(r_r) . e_q) * sum_i T_pair(i) exp(j k0 (r_r . x_i + r_o . x_{n-1-i}))
-// Monostatically with equal T the sum is n T (retro-directive in x), so
+//   s_pq  = lambda / sqrt(4 pi) A * (P(r_o) . u_p)(P(r_r) . e_q)
+//           * sum_i [S21_pair(i) exp(j k0 (r_r . x_i + r_o . x_{n-1-i})) + S11_pair(i) exp(j k0 (r_r + r_o) . x_i)]
+// S11, S21: the pair's line with the modulator as a symmetric 2-port between the two column ports,
+// power waves referenced to the column impedance Z_A (em/vaa_line.h pairNetwork; S11 = 0 when matched).
+// Structural mode (structural solver = PEC metal, ports shorted; structural_shorted): solve() adds
+// -Gamma_sc s_self, s_self = lambda / sqrt(4 pi) A (P(r_o) . u_p)(P(r_r) . e_q) sum_i exp(j k0 (r_r + r_o) . x_i),
+// Gamma_sc = -Z_A* / Z_A. A (|A| = 1) = (s_plate / |s_plate|) / Gamma_sc, s_plate the PO amplitude of the
+// n pitch_x x k pitch_y plate at the ground (z = -lines.substrate_thickness), co-pol along the
+// polarization axis, at broadside (a lossless matched array filling the board absorbs the broadside wave).
+// Monostatically with equal S21 = T and S11 = 0 the sum is n T (retro-directive in x), so
 //   sigma(theta, phi) = lambda^2 / (4 pi) n^2 |T|^2 G_el(r)^2 |AF(r)|^4 / k^2,
 // at broadside 4 pi (n k A_e)^2 / lambda^2 (the plate formula with the array's effective area).
 //
@@ -37,6 +48,8 @@
 // | modulator_state    | -    | 0       | 0, 1 |
 // | modulator_phase_deg| deg  | 180     | any (extra phase of state 1) |
 // | modulator_loss_db  | dB   | {0, 0}  | >= 0 per state |
+// | antenna_phase_deg  | deg  | unset   | any; unset = A from the broadside absorption condition (above) |
+// | structural_shorted | -    | true    | the structural solver models the ports shorted (PEC metal): add -Gamma_sc s_self |
 // | lines.enabled      | -    | false   | false: ideal lines, in phase at every frequency (line_loss_db only) |
 // | lines.permittivity, substrate_thickness, loss_tangent | -, m, - | 3.0, 0.127 mm, 0.001 | the substrate (RO3003) |
 // | lines.line_width   | m    | 0       | > 0, 0 = Hammerstad-Wheeler width for line_impedance |
@@ -46,20 +59,20 @@
 // | lines.lengths      | m    | -       | n/2 lengths, pair p joins column n/2-1-p and n/2+p (required when enabled) |
 // | lines.line_loss    | -    | true    | dielectric + conductor loss (em/vaa_line.h) |
 // | lines.dispersion   | -    | None    | None, KirschningJansen |
-// | lines.mismatch     | -    | true    | column port = RLC at frequency (Q below); (1 - |G|^2) and the self term |
+// | lines.mismatch     | -    | true    | column port = RLC at frequency (Q below): Z_A of the pair network |
 // | lines.q_factor     | -    | 0       | >= 0, 0 = Jackson's formula from patch_width, patch_length |
 // | lines.patch_width, patch_length | m | 0 | > 0, 0 = transmission-line model (for the Q only) |
 // | lines.series_feed_squint | - | true | the column's phase step beta(f) lambda_g(f0) (beam squint) |
 //
-// Line model (lines.enabled): pair p's through transmission
-//   T_p(f) = e^{-(alpha + j beta) L_p} (1 - |Gamma|^2) 10^{-IL_state/20} e^{-j state phase} 10^{-line_loss_db/20},
-// the self term lambda/sqrt(4 pi) Gamma_L sum_i (P(r_o).u_p)(P(r_r).e_q) e^{j k0 (r_r + r_o) . x_i},
+// Line model (lines.enabled): pair p's electrical length
+//   theta_p(f) = (alpha + j beta) L_p + IL_state ln(10)/20 + j state phase + line_loss_db ln(10)/20
+// in the pair network (matched: S21 = e^{-theta_p}), the column port a parallel RLC (one patch's Q),
 // and with series_feed_squint the column excitation w_j = e^{-j (j - (k-1)/2) (beta(f) lambda_g0 - 2 pi)}
 // (the feed runs one guided wavelength of line per patch at f0, fed at j = 0; its loss and the
 // amplitude taper of a real series feed are not modelled). Without the line model only the modulator
-// and line_loss_db act (the column is in phase at every frequency).
+// and line_loss_db act (theta_p = their terms, matched ports; the column is in phase at every frequency).
 //
-// Not modelled: mutual coupling, multiple reflections on the lines, the series feed's loss and
+// Not modelled: mutual coupling, the series feed's loss, reflections and
 // amplitude taper, coupling between lines.
 #include <array>
 #include <optional>
@@ -109,6 +122,11 @@ struct LinearVaaParams {
   int modulator_state = 0;
   double modulator_phase_deg = 180.0;
   std::array<double, 2> modulator_loss_db{0.0, 0.0};
+  // Unset: A(f) from the broadside absorption condition; set: A = exp(j antenna_phase_deg) (override).
+  std::optional<double> antenna_phase_deg;
+  // true: the structural solver is the metal with the ports shorted (PEC PO/SBR of the mesh) and
+  // solve() adds the short-to-matched self term; false: it is added as given.
+  bool structural_shorted = true;
   LinearVaaLines lines;
 };
 
@@ -128,9 +146,19 @@ class LinearVaaSolver : public Solver {
   std::vector<Amplitudes> solve(const Direction& radar, const std::optional<Direction>& observer,
                                 const std::vector<double>& freqs_hz, SolveStats* stats = nullptr) const override;
   std::string method() const override { return "vaa-linear"; }
-  // Antenna mode only (no structural part).
+  // Antenna mode only (no structural part): through + S11 self terms.
   std::vector<Amplitudes> antennaMode(const Direction& radar, const std::optional<Direction>& observer,
                                       const std::vector<double>& freqs_hz) const;
+  // The short-to-matched correction -Gamma_sc s_self that solve() adds to a shorted structural mode.
+  std::vector<Amplitudes> shortToMatched(const Direction& radar, const std::optional<Direction>& observer,
+                                         const std::vector<double>& freqs_hz) const;
+  // Antenna phase reference A(f) (|A| = 1) of every antenna-mode and self term.
+  Complex antennaPhase(double freq_hz) const;
+  // PO amplitude of the n pitch_x x k pitch_y PEC plate at the ground (z = -lines.substrate_thickness,
+  // tag frame) at broadside, co-pol along the polarization axis: the plate part A refers to.
+  Complex platePartBroadside(double freq_hz) const;
+  // Power-wave reflection of a short at the column port, referenced to Z_A: -Z_A* / Z_A.
+  Complex shortReflection(double freq_hz) const;
 
   const LinearVaaParams& params() const { return p_; }  // completed (pitches filled in)
   double boardWidth() const { return p_.n * p_.pitch_x; }   // m, along x
@@ -150,8 +178,12 @@ class LinearVaaSolver : public Solver {
   double qFactor() const { return q_; }
   // Per-patch phase error of the series feed, beta(f) lambda_g0 - 2 pi (0 without squint).
   double seriesFeedPhaseStep(double freq_hz) const;
-  // Through transmission of pair p (column n/2-1-p <-> n/2+p), line, mismatch, modulator and line_loss_db.
+  // Pair p (column n/2-1-p <-> n/2+p): its line (loss, phase), modulator and line_loss_db as the
+  // 2-port between the column ports (power waves referenced to Z_A): {S11, S21}.
+  // lineTransmission = S21 (the through term), portReflection = S11 (the self term's Gamma_L).
+  std::array<Complex, 2> pairNetwork(size_t pair, double freq_hz) const;
   Complex lineTransmission(size_t pair, double freq_hz) const;
+  Complex portReflection(size_t pair, double freq_hz) const;
 
   // Closed forms (exposed for tests and docs).
   // Two-way normalised column factor |AF / k|^4 at psi = k0 pitch_y sin(theta) sin(phi).
@@ -166,11 +198,12 @@ class LinearVaaSolver : public Solver {
   const Solver* structural_ = nullptr;
   Eigen::Matrix3d rot_ = Eigen::Matrix3d::Identity();
   Vec3 shift_ = Vec3::Zero();
-  bool placed_ = false;  // worldFromTag is not the identity
   double epsEff0_ = 1.0;
   double q_ = 0.0;
-  Direction toTag(const Direction& world) const;
-  std::array<double, 2> worldPattern(const Direction& world, double freq_hz) const;
+  Complex elementImpedance(double freq_hz) const;  // Z_A of the column port (z0 when matched)
+  // The antenna mode and/or the short-to-matched self term, summed per frequency.
+  std::vector<Amplitudes> terms(const Direction& radar, const std::optional<Direction>& observer,
+                                const std::vector<double>& freqs_hz, bool antenna, bool selfTerm) const;
 };
 
 }  // namespace tagforge::em

@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "core/error.h"
-#include "em/po.h"
 #include "em/vaa_line.h"
 
 namespace tagforge::em {
@@ -64,7 +63,6 @@ VaaSolver::VaaSolver(const geometry::VaaTagParams& params, VaaOptions options, c
   // whole-lambda_g line steps of the table are exactly in phase at the design frequency.
   const double sq = kC0 / (p.frequency * p.lambda_g);
   epsEff0_ = sq * sq;
-  epsCal_ = epsEff0_ / kjEpsEff(p.frequency);
 
   slotSeparation_ =
       p.patch_length +
@@ -156,10 +154,6 @@ double VaaSolver::elementGain(const Direction& d, double freq_hz) const {
 
 // ---------------------------------------------------------------- lines
 
-double VaaSolver::kjEpsEff(double freq_hz) const {
-  return kirschningJansenEpsEff(lineOf(layout_.params, options_.conductivity), freq_hz);
-}
-
 double VaaSolver::lineEpsEff(double freq_hz) const {
   return em::lineEpsEff(lineOf(layout_.params, options_.conductivity), epsEff0_, layout_.params.frequency,
                         options_.dispersion == VaaDispersion::KirschningJansen, freq_hz);
@@ -185,24 +179,12 @@ Complex VaaSolver::elementReflection(double freq_hz) const {
 }
 
 std::array<Complex, 2> VaaSolver::pairNetwork(size_t pair, double freq_hz) const {
-  // The pair's line (Z0, gamma, length L) with the modulator folded into its electrical length
-  // (insertion loss and phase of the state), as a symmetric 2-port between the two element ports,
-  // power waves referenced to the element impedance Z_A (Kurokawa): even mode = the half line
-  // open at the middle (Z0 coth(theta/2)), odd mode = shorted (Z0 tanh(theta/2));
-  // S11 = (G_e + G_o)/2, S21 = (G_e - G_o)/2 with G = (Z - Z_A*)/(Z + Z_A). Exact (all multiple
-  // reflections on the line), passive, and S11 = 0, S21 = exp(-theta) when Z_A = Z0.
-  const double len = layout_.pairs.at(pair).line_length;
-  const int st = options_.modulator_state;
-  const double modLossNp = options_.modulator_loss_db[static_cast<size_t>(st)] * std::log(10.0) / 20.0;
-  const Complex theta = Complex(lineAttenuation(freq_hz), lineBeta(freq_hz)) * len +
-                        Complex(modLossNp, st * options_.modulator_phase_deg * kPi / 180.0);
-  const double z0 = layout_.params.line_impedance;
-  const Complex za = antennaImpedance(freq_hz), zac = std::conj(za);
-  const Complex ch = std::cosh(0.5 * theta), sh = std::sinh(0.5 * theta);
-  // Written without coth/tanh: no pole when theta/2 is a multiple of j pi (whole-lambda_g lines).
-  const Complex ge = (z0 * ch - zac * sh) / (z0 * ch + za * sh);
-  const Complex go = (z0 * sh - zac * ch) / (z0 * sh + za * ch);
-  return {0.5 * (ge + go), 0.5 * (ge - go)};
+  // The pair's line with the modulator folded into its electrical length, as the exact symmetric
+  // 2-port between the two element ports (em/vaa_line.h).
+  const Complex theta = pairElectricalLength(lineAttenuation(freq_hz), lineBeta(freq_hz), layout_.pairs.at(pair).line_length,
+                                             options_.modulator_state, options_.modulator_phase_deg,
+                                             options_.modulator_loss_db);
+  return em::pairNetwork(theta, layout_.params.line_impedance, elementImpedance(freq_hz));
 }
 
 Complex VaaSolver::lineTransmission(size_t pair, double freq_hz) const { return pairNetwork(pair, freq_hz)[1]; }
@@ -212,38 +194,22 @@ Complex VaaSolver::portReflection(size_t pair, double freq_hz) const { return pa
 // ---------------------------------------------------------------- solve
 
 std::array<double, 2> VaaSolver::worldPattern(const Direction& world, double freq_hz) const {
-  const Vec3 rw = directionVector(world);
-  const Vec3 rt = rot_.transpose() * rw;
-  const double z = std::max(-1.0, std::min(1.0, rt.z()));
-  Direction dt{std::acos(z), std::atan2(rt.y(), rt.x())};
-  if (std::hypot(rt.x(), rt.y()) < 1e-12) dt.phi = 0.0;
-  const auto p = elementPattern(dt, freq_hz);
-  const Vec3 pw = rot_ * (p[0] * thetaHat(dt) + p[1] * phiHat(dt));
-  return {pw.dot(thetaHat(world)), pw.dot(phiHat(world))};
+  const Direction dt = tagDirection(rot_, world);
+  return worldPatternVector(rot_, world, dt, elementPattern(dt, freq_hz));
 }
 
-Complex VaaSolver::antennaImpedance(double freq_hz) const {
+Complex VaaSolver::elementImpedance(double freq_hz) const {
   const double z0 = layout_.params.line_impedance;
   if (!options_.mismatch) return {z0, 0.0};
-  const Complex g = elementReflection(freq_hz);
-  return z0 * (1.0 + g) / (1.0 - g);
+  return antennaImpedance(elementReflection(freq_hz), z0);
 }
 
-Complex VaaSolver::shortReflection(double freq_hz) const {
-  // Power-wave reflection of Z_L = 0 referenced to Z_A: (Z_L - Z_A*) / (Z_L + Z_A).
-  const Complex za = antennaImpedance(freq_hz);
-  return -std::conj(za) / za;
-}
+Complex VaaSolver::shortReflection(double freq_hz) const { return em::shortReflection(elementImpedance(freq_hz)); }
 
 Complex VaaSolver::platePartBroadside(double freq_hz) const {
-  // The PO facet formula itself (em/po.h) on the board rectangle at the ground, lit and seen
-  // from the tag normal, both polarizations along y: the same convention as a PO structural solver.
-  const double zg = -layout_.params.substrate_thickness;
-  const Vec3 a(layout_.board_lo.x(), layout_.board_lo.y(), zg), b(layout_.board_hi.x(), layout_.board_lo.y(), zg),
-      c(layout_.board_hi.x(), layout_.board_hi.y(), zg), d(layout_.board_lo.x(), layout_.board_hi.y(), zg);
-  const Vec3 n = Vec3::UnitZ(), kInc = -Vec3::UnitZ(), e = Vec3::UnitY();
-  const double k = wavenumber(freq_hz);
-  return poFacetAmplitude(a, b, c, n, k, kInc, e, n, e) + poFacetAmplitude(a, c, d, n, k, kInc, e, n, e);
+  // The board rectangle at the ground, co-pol along the patches' polarization (y).
+  return broadsidePlateAmplitude(layout_.board_lo, layout_.board_hi, -layout_.params.substrate_thickness, Vec3::UnitY(),
+                                 freq_hz);
 }
 
 Complex VaaSolver::antennaPhase(double freq_hz) const {
@@ -251,11 +217,10 @@ Complex VaaSolver::antennaPhase(double freq_hz) const {
   // Broadside absorption: -Gamma_sc A q = -|q| s_plate / |s_plate|, q = (p(0) . y)^2 the co-pol
   // self-term pattern product at broadside (real, > 0 for the y-polarised patch).
   const auto p0 = elementPattern({0.0, 0.0}, freq_hz);  // theta_hat = x, phi_hat = y at (0, 0)
-  const double q = p0[1] * p0[1];
-  TF_CHECK(q > 0);
+  TF_CHECK(p0[1] * p0[1] > 0);
   const Complex sp = platePartBroadside(freq_hz);
   TF_CHECK(std::abs(sp) > 0);
-  return (sp / std::abs(sp)) / shortReflection(freq_hz);
+  return absorptionPhase(sp, shortReflection(freq_hz));
 }
 
 bool VaaSolver::modeSums(const Vec3& rr, const Vec3& ro, const Direction& radar, const Direction& obs, double f,
@@ -280,15 +245,6 @@ bool VaaSolver::modeSums(const Vec3& rr, const Vec3& ro, const Direction& radar,
   return true;
 }
 
-Amplitudes VaaSolver::project(Complex c, const ModeSums& m) {
-  Amplitudes a;
-  a[Pol::VV] = c * m.tx[0] * m.rx[0];
-  a[Pol::HH] = c * m.tx[1] * m.rx[1];
-  a[Pol::VH] = c * m.tx[0] * m.rx[1];
-  a[Pol::HV] = c * m.tx[1] * m.rx[0];
-  return a;
-}
-
 std::vector<Amplitudes> VaaSolver::terms(const Direction& radar, const std::optional<Direction>& observer,
                                          const std::vector<double>& freqs_hz, bool antenna, bool selfTerm) const {
   const Direction obs = observer.value_or(radar);
@@ -304,7 +260,7 @@ std::vector<Amplitudes> VaaSolver::terms(const Direction& radar, const std::opti
     Complex sum(0.0, 0.0);
     if (antenna) sum += m.through + m.reflected;
     if (selfTerm) sum -= shortReflection(f) * m.self;
-    out[fi] = project(kC0 / f / std::sqrt(4 * kPi) * antennaPhase(f) * sum, m);
+    out[fi] = projectPattern(kC0 / f / std::sqrt(4 * kPi) * antennaPhase(f) * sum, m.tx, m.rx);
   }
   return out;
 }

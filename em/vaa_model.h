@@ -153,15 +153,13 @@ class VaaSolver : public Solver {
   std::vector<int> partner_;     // element index of the partner
   std::vector<size_t> pairOf_;   // pair index of each element
   double epsEff0_ = 0.0;         // eps_eff at the design frequency (from lambda_g)
-  double epsCal_ = 1.0;          // dispersion-model calibration factor
   double q_ = 0.0;
   double slotSeparation_ = 0.0;  // L + 2 dL (cavity model)
   mutable std::mutex cacheMutex_;
   mutable std::map<double, double> directivityCache_;
   double patternFactor(const Direction& d, double k) const;  // scalar amplitude factor (Cavity)
-  double kjEpsEff(double freq_hz) const;
   std::array<double, 2> worldPattern(const Direction& world, double freq_hz) const;  // world basis
-  Complex antennaImpedance(double freq_hz) const;  // Z_A from the RLC fit (Z0 when mismatch off)
+  Complex elementImpedance(double freq_hz) const;  // Z_A from the RLC fit (Z0 when mismatch off)
   // Per frequency: the through and self sums (without lambda / sqrt(4 pi) and A) and the pattern
   // projections at radar and observer; false when either pattern is zero (below the ground).
   struct ModeSums {
@@ -170,7 +168,6 @@ class VaaSolver : public Solver {
   };
   bool modeSums(const Vec3& rr, const Vec3& ro, const Direction& radar, const Direction& obs, double f,
                 ModeSums& out) const;
-  static Amplitudes project(Complex c, const ModeSums& m);
   // The antenna mode and/or the short-to-matched self term, summed per frequency.
   std::vector<Amplitudes> terms(const Direction& radar, const std::optional<Direction>& observer,
                                 const std::vector<double>& freqs_hz, bool antenna, bool selfTerm) const;

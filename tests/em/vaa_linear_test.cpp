@@ -7,9 +7,11 @@
 #include <cstdio>
 
 #include "em/rcs_map.h"
+#include "em/po_solver.h"
 #include "em/sbr.h"
 #include "em/vaa_linear.h"
 #include "geometry/spec.h"
+#include "geometry/vaa_linear_tag.h"
 #include "geometry/vaa_tag.h"
 #include "support/cli.h"
 #include "support/near.h"
@@ -61,13 +63,16 @@ TEST(VaaLinear, LosslessHandCheckTwoColumnsOnePatch) {
   const double ae = 2.0 * lambda * lambda / (4 * kPi);
   EXPECT_NEAR_REL(sigma(s, {0, deg(90)}, Pol::VV), 4 * kPi * std::pow(2 * ae, 2) / (lambda * lambda), 1e-12);
   // Bistatic, radar at (30, 0), observer at (10, 0) deg, in the xz-plane (H = phi_hat = y: HH co-pol):
-  // s = lambda/sqrt(4 pi) G (e^{j k d (ux_r - ux_o)/2} + e^{-j k d (ux_r - ux_o)/2}) = lambda/sqrt(4 pi) G 2 cos(k d du / 2).
+  // s = lambda/sqrt(4 pi) A G (e^{j k d (ux_r - ux_o)/2} + e^{-j k d (ux_r - ux_o)/2}) = lambda/sqrt(4 pi) A G 2 cos(k d du / 2),
+  // A the antenna phase reference (|A| = 1, from the broadside absorption condition).
   const double k = wavenumber(kF), d = lambda / 2;
   const double du = std::sin(deg(30)) - std::sin(deg(10));
-  const Complex got = s.solve({deg(30), 0}, Direction{deg(10), 0}, {kF})[0][Pol::HH];
+  const Complex a = s.antennaPhase(kF);
+  EXPECT_NEAR(std::abs(a), 1.0, 1e-12);
+  const Complex got = s.solve({deg(30), 0}, Direction{deg(10), 0}, {kF})[0][Pol::HH] / a;
   const double want = lambda / std::sqrt(4 * kPi) * 2.0 * 2 * std::cos(k * d * du / 2);
-  EXPECT_NEAR(got.real(), want, 1e-12 * std::abs(want));
-  EXPECT_NEAR(got.imag(), 0.0, 1e-12 * std::abs(want));
+  EXPECT_NEAR(got.real(), want, 1e-12 * std::abs(want)) << "s / A " << got;
+  EXPECT_NEAR(got.imag(), 0.0, 1e-12 * std::abs(want)) << "s / A " << got;
   EXPECT_EQ(std::norm(s.solve({deg(30), 0}, Direction{deg(10), 0}, {kF})[0][Pol::VV]), 0.0);  // no cross-pol in the plane
 }
 
@@ -287,6 +292,72 @@ TEST(VaaLinearLines, DispersionPhaseDriftBetweenPairsAcrossTheBand) {
   EXPECT_LT(std::norm(broadsideVV(none, 81e9)) / std::pow(81e9 / kF, -2), std::norm(broadsideVV(none, kF)));
 }
 
+namespace {
+// Pair q of s as the ABCD cascade of its line between two ports of impedance za (power waves
+// referenced to za): S11 = (Z_in - Z_A*)/(Z_in + Z_A), Z_in = (A Z_A + B)/(C Z_A + D),
+// S21 = 2 Re(Z_A) / (A Z_A + B + C Z_A^2 + D Z_A). theta from the solver's line constants.
+std::array<Complex, 2> abcdPair(const LinearVaaSolver& s, size_t q, double f) {
+  const LinearVaaParams& p = s.params();
+  const double z0 = p.lines.line_impedance;
+  const Complex g = s.elementReflection(f), za = z0 * (1.0 + g) / (1.0 - g);
+  const double beta = 2 * kPi * f * std::sqrt(s.lineEpsEff(f)) / kC0;
+  const int st = p.modulator_state;
+  const Complex th = Complex(s.lineAttenuation(f), beta) * p.lines.lengths.at(q) +
+                     Complex((p.modulator_loss_db[size_t(st)] + p.line_loss_db) * std::log(10.0) / 20,
+                             st * p.modulator_phase_deg * kPi / 180);
+  const Complex A = std::cosh(th), B = z0 * std::sinh(th), C = std::sinh(th) / z0, D = A;
+  const Complex zin = (A * za + B) / (C * za + D);
+  return {(zin - std::conj(za)) / (zin + za), 2 * za.real() / (A * za + B + C * za * za + D * za)};
+}
+
+// Monostatic HH in the xz-plane of the lined() array (q = 0, gain G, k patches, |AF| = k): the
+// explicit column sum lambda/sqrt(4 pi) A G k sum_i (S21 + S11 e^{2 j k0 sin t x_i}).
+Complex handRetro(const LinearVaaSolver& s, double theta, double f) {
+  const LinearVaaParams& p = s.params();
+  Complex sum(0, 0);
+  for (int i = 0; i < p.n; ++i) {
+    const double x = (i - 0.5 * (p.n - 1)) * p.pitch_x;
+    const size_t q = size_t(i < p.n / 2 ? p.n / 2 - 1 - i : i - p.n / 2);
+    const auto net = abcdPair(s, q, f);
+    sum += net[1] + net[0] * std::polar(1.0, 2 * wavenumber(f) * std::sin(theta) * x);
+  }
+  return (kC0 / f) / std::sqrt(4 * kPi) * s.antennaPhase(f) * (p.element_gain * p.k) * sum;
+}
+}  // namespace
+
+// The column pairs use the planar solver's exact pair network (em/vaa_line.h): against the ABCD
+// cascade by hand, passive (|S11|^2 + |S21|^2 <= 1, = 1 lossless), S11 = 0 and S21 = e^{-theta} at f0.
+TEST(VaaLinearLines, PairNetworkIsTheExactPassiveTwoPort) {
+  for (bool loss : {true, false})
+    for (int state : {0, 1}) {
+      LinearVaaParams p = lined();
+      p.lines.mismatch = true;
+      p.lines.line_loss = loss;
+      p.modulator_state = state;
+      p.modulator_loss_db = {0.0, loss ? 1.0 : 0.0};
+      const LinearVaaSolver s(p);
+      for (double f : {76e9, 77e9, 78.5e9, kF, 80e9, 82e9})
+        for (size_t q = 0; q < 4; ++q) {
+          SCOPED_TRACE("pair " + std::to_string(q) + " at " + std::to_string(f * 1e-9) + " GHz, state " +
+                       std::to_string(state) + (loss ? ", lossy" : ", lossless"));
+          const auto net = s.pairNetwork(q, f), want = abcdPair(s, q, f);
+          EXPECT_LT(std::abs(net[0] - want[0]), 1e-9) << "S11 " << net[0] << " vs ABCD " << want[0];
+          EXPECT_LT(std::abs(net[1] - want[1]), 1e-9) << "S21 " << net[1] << " vs ABCD " << want[1];
+          EXPECT_EQ(s.lineTransmission(q, f), net[1]);
+          EXPECT_EQ(s.portReflection(q, f), net[0]);
+          const double power = std::norm(net[0]) + std::norm(net[1]);
+          if (loss) {
+            EXPECT_LT(power, 1.0);
+          } else {
+            EXPECT_NEAR(power, 1.0, 1e-12);
+          }
+          if (f == kF) {
+            EXPECT_LT(std::abs(net[0]), 1e-12) << "S11 at f0 " << net[0];
+          }
+        }
+    }
+}
+
 TEST(VaaLinearLines, MismatchReducesTheBandEdges) {
   LinearVaaParams p = lined();
   p.lines.line_loss = false;
@@ -303,24 +374,20 @@ TEST(VaaLinearLines, MismatchReducesTheBandEdges) {
   for (double f : {76e9, 82e9}) {
     const double x = mm.qFactor() * (f / kF - kF / f);
     const Complex z = 1.0 / Complex(1.0, x), g = (z - 1.0) / (z + 1.0);  // z0 = 1
-    const Complex gl = (1.0 - std::conj(z)) / (1.0 + z);
-    std::vector<Complex> t;
-    for (size_t q = 0; q < 4; ++q) t.push_back(matched.lineTransmission(q, f) * (1 - std::norm(g)));
-    // Through terms (1 - |G|^2) plus the self term n Gamma_L at broadside.
-    const Complex want = handBroadside(p, f, t) + (kC0 / f) / std::sqrt(4 * kPi) * p.element_gain * p.k * 8.0 * gl;
-    const Complex got = broadsideVV(mm, f);
-    EXPECT_NEAR(std::abs(got - want), 0.0, 1e-9 * std::abs(want)) << f;
-    // In the retro-directive plane where 2 k0 pitch_x sin t = pi/2 (about 15 deg) the self term of
-    // the 8 columns sums to 0: the retro response loses exactly (1 - |G|^2)^2. (At broadside the self
-    // term is a coherent specular term and can raise sigma.)
-    const Direction d{std::asin(0.5 * kPi / (2 * wavenumber(f) * mm.params().pitch_x)), 0};
+    EXPECT_NEAR(std::abs(mm.elementReflection(f) - g), 0.0, 1e-12) << f;
+    // Through (S21) and self (S11) terms of the exact pair network, by hand, at broadside and in
+    // the retro-directive plane.
+    for (double t : {0.0, 15.0, 40.0}) {
+      const Complex want = handRetro(mm, deg(t), f), got = mm.solve({deg(t), 0}, std::nullopt, {f})[0][Pol::HH];
+      EXPECT_NEAR(std::abs(got - want), 0.0, 1e-9 * std::abs(want)) << f << " theta " << t << ": " << got << " vs " << want;
+    }
+    // The retro response off broadside falls at the band edges (S21 < 1, the self terms dephase).
+    const Direction d{deg(15), 0};
     const double r = std::norm(mm.solve(d, std::nullopt, {f})[0][Pol::HH]) /
                      std::norm(matched.solve(d, std::nullopt, {f})[0][Pol::HH]);
-    std::printf("f = %.0f GHz: |Gamma| = %.3f, retro (%.1f deg) mismatched / matched %.2f dB, broadside %.2f dB\n",
-                f * 1e-9, std::abs(g), d.theta * 180 / kPi, 10 * std::log10(r),
-                10 * std::log10(std::norm(got) / std::norm(broadsideVV(matched, f))));
-    EXPECT_NEAR_REL(r, std::pow(1 - std::norm(g), 2), 1e-9) << f;
-    EXPECT_LT(r, 0.6) << f;
+    std::printf("f = %.0f GHz: |Gamma| = %.3f, retro (15 deg) mismatched / matched %.2f dB\n", f * 1e-9,
+                std::abs(g), 10 * std::log10(r));
+    EXPECT_LT(r, 0.9) << f;
   }
 }
 
@@ -381,6 +448,101 @@ TEST(VaaLinearLines, PlacementRotatesAndShifts) {
   EXPECT_THROW(LinearVaaSolver(p, nullptr, scaled), std::invalid_argument);
   p.lines.lengths.pop_back();
   EXPECT_THROW(LinearVaaSolver{p}, std::invalid_argument);
+}
+
+// ---------------------------------------------------------------- structural mode (planar convention)
+
+namespace {
+// The n pitch_x x k pitch_y PEC plate at the ground (z = -h) of the linear array, normal +z.
+geometry::Mesh gridPlate(const LinearVaaSolver& s) {
+  const double x = 0.5 * s.boardWidth(), y = 0.5 * s.boardHeight(), z = -s.params().lines.substrate_thickness;
+  geometry::Mesh m;
+  m.addConvexPolygon({Vec3(-x, -y, z), Vec3(x, -y, z), Vec3(x, y, z), Vec3(-x, y, z)}, m.part("ground"));
+  return m;
+}
+}  // namespace
+
+// The antenna phase reference: the short-to-matched self term at broadside is -(n |P(0)|^2 lambda^2 /
+// (4 pi) / A_grid) times the plate part, and the plate part is what the PO solver gives for the
+// grid-sized ground plate; an array whose effective area fills the grid absorbs the broadside wave.
+TEST(VaaLinearStructural, PhaseFromBroadsideAbsorption) {
+  for (auto pol : {LinearVaaPolarization::Y, LinearVaaPolarization::X}) {
+    LinearVaaParams p = lined();
+    p.lines.mismatch = true;
+    p.lines.series_feed_squint = true;
+    p.polarization = pol;
+    const LinearVaaSolver s(p);
+    const PoSolver plate(gridPlate(s), PoOptions{0.0, 1});
+    const Pol co = pol == LinearVaaPolarization::Y ? Pol::HH : Pol::VV;  // (0, 0): theta_hat = x, phi_hat = y
+    for (double f : {77e9, kF, 81e9}) {
+      SCOPED_TRACE(std::string(pol == LinearVaaPolarization::Y ? "Y" : "X") + " at " + std::to_string(f * 1e-9) + " GHz");
+      const Complex po = plate.solve({0, 0}, std::nullopt, {f})[0][co];
+      EXPECT_LT(std::abs(s.platePartBroadside(f) - po), 1e-9 * std::abs(po)) << s.platePartBroadside(f) << " vs PO " << po;
+      const double lambda = kC0 / f;
+      const Complex af = s.columnArrayFactor({0, 0}, f);
+      const double a = p.n * s.elementBroadsideGain(f) * std::norm(af) / p.k * lambda * lambda / (4 * kPi) /
+                       (s.boardWidth() * s.boardHeight());
+      const Complex corr = s.shortToMatched({0, 0}, std::nullopt, {f})[0][co];
+      EXPECT_LT(std::abs(corr + a * po), 1e-9 * a * std::abs(po)) << "self term " << corr << " vs " << -a * po;
+      EXPECT_NEAR(std::abs(s.antennaPhase(f)), 1.0, 1e-12);
+    }
+  }
+  // Element gain at the cell-aperture cap, f0 (|AF| = k): n k A_e = the grid, the matched structural
+  // mode (PO of the grid plate - Gamma_sc s_self) vanishes at broadside.
+  LinearVaaParams p = lined();
+  p.cap_cell_aperture = true;
+  p.element_gain = 100.0;
+  const LinearVaaSolver filled(p);
+  const PoSolver plate(gridPlate(filled), PoOptions{0.0, 1});
+  const Complex po = plate.solve({0, 0}, std::nullopt, {kF})[0][Pol::HH];
+  const Complex matched = po + filled.shortToMatched({0, 0}, std::nullopt, {kF})[0][Pol::HH];
+  EXPECT_LT(std::abs(matched), 1e-9 * std::abs(po)) << "matched structural mode " << matched;
+  // The override replaces the derived reference.
+  p.antenna_phase_deg = 30.0;
+  EXPECT_LT(std::abs(LinearVaaSolver(p).antennaPhase(kF) - std::polar(1.0, deg(30))), 1e-12);
+}
+
+// With the PO structural mode of the generated vaa_linear_tag mesh (ports shorted) and the
+// short-to-matched term, the broadside total never exceeds the board-sized plate over 77 - 81 GHz,
+// with and without line loss, in both polarizations; structural_shorted = false adds PO as given.
+TEST(VaaLinearStructural, BroadsideTotalBelowPlate) {
+  geometry::VaaLinearTagParams tag;
+  tag.n = 4;
+  tag.k = 2;
+  const geometry::VaaLinearLayout lay = geometry::vaaLinearLayout(tag);
+  const double area = (lay.board_hi.x() - lay.board_lo.x()) * (lay.board_hi.y() - lay.board_lo.y());
+  const PoSolver po(geometry::makeVaaLinearTag(tag), PoOptions{kC0 / 81e9 / 8, 1});
+  for (bool loss : {true, false}) {
+    LinearVaaParams p = linearVaaParams(tag);
+    p.lines.line_loss = loss;
+    const LinearVaaSolver s(p, &po);
+    p.structural_shorted = false;
+    const LinearVaaSolver asGiven(p, &po);
+    p.antenna_phase_deg = 0.0;
+    const LinearVaaSolver oldSum(p, &po);  // the earlier convention: PO as given, A = 1
+    double worst = -1e9, worstCo = -1e9, worstOld = -1e9;
+    for (double f = 77e9; f <= 81e9 + 1; f += 0.5e9) {
+      const double lambda = kC0 / f;
+      const double plate = 4 * kPi * area * area / (lambda * lambda);
+      for (auto [phi, pol] : {std::pair{0.0, Pol::HH}, {90.0, Pol::VV}, {0.0, Pol::VV}}) {
+        const double total = std::norm(s.solve({0, deg(phi)}, std::nullopt, {f})[0][pol]);
+        worst = std::max(worst, 10 * std::log10(total / plate));
+        if (pol == Pol::HH) {
+          worstCo = std::max(worstCo, 10 * std::log10(total / plate));
+          worstOld = std::max(worstOld, 10 * std::log10(std::norm(oldSum.solve({0, 0}, std::nullopt, {f})[0][pol]) / plate));
+        }
+        EXPECT_LE(total, plate) << "f " << f * 1e-9 << " GHz, " << polName(pol) << " phi " << phi << (loss ? ", lossy" : ", lossless")
+                                << ": total " << 10 * std::log10(total) << " dBsm, plate " << 10 * std::log10(plate);
+      }
+      const auto a = s.solve({0, 0}, std::nullopt, {f})[0], b = asGiven.solve({0, 0}, std::nullopt, {f})[0],
+                 c = s.shortToMatched({0, 0}, std::nullopt, {f})[0];
+      EXPECT_LT(std::abs(a[Pol::HH] - b[Pol::HH] - c[Pol::HH]), 1e-12 * std::abs(a[Pol::HH]) + 1e-15);
+    }
+    std::printf("linear 4 x 2 tag (%.2f x %.2f mm board), %s lines: largest broadside total / plate over 77 - 81 GHz "
+                "%.2f dB (co-pol HH %.2f dB; PO as given + antenna mode with A = 1: %.2f dB)\n",
+                (lay.board_hi.x() - lay.board_lo.x()) * 1e3, (lay.board_hi.y() - lay.board_lo.y()) * 1e3,
+                loss ? "lossy" : "lossless", worst, worstCo, worstOld);
+  }
 }
 
 // ---------------------------------------------------------------- the spec and `tagforge rcs`
