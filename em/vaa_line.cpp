@@ -114,4 +114,25 @@ Amplitudes projectPattern(Complex c, const std::array<double, 2>& tx, const std:
   return a;
 }
 
+std::vector<Amplitudes> VaaModeSolver::antennaMode(const Direction& radar, const std::optional<Direction>& observer,
+                                                   const std::vector<double>& freqs_hz) const {
+  return terms(radar, observer, freqs_hz, true, false);
+}
+
+std::vector<Amplitudes> VaaModeSolver::shortToMatched(const Direction& radar, const std::optional<Direction>& observer,
+                                                      const std::vector<double>& freqs_hz) const {
+  return terms(radar, observer, freqs_hz, false, true);
+}
+
+std::vector<Amplitudes> VaaModeSolver::solve(const Direction& radar, const std::optional<Direction>& observer,
+                                             const std::vector<double>& freqs_hz, SolveStats* stats) const {
+  auto out = terms(radar, observer, freqs_hz, true, structural_ && structuralShorted_);
+  if (stats) stats->rays += raysPerFrequency_ * freqs_hz.size();
+  if (structural_) {
+    const auto st = structural_->solve(radar, observer, freqs_hz, stats);
+    for (size_t i = 0; i < out.size(); ++i) out[i] += st[i];
+  }
+  return out;
+}
+
 }  // namespace tagforge::em

@@ -13,9 +13,12 @@
 // | impedance              | ohm  | characteristic impedance Z0 (conductor loss R_s / (Z0 W)) |
 // | conductivity           | S/m  | strip conductor (5.8e7: copper) |
 #include <array>
+#include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
+#include "em/solver.h"
 #include "em/types.h"
 
 namespace tagforge::em {
@@ -79,5 +82,34 @@ std::array<double, 2> worldPatternVector(const Eigen::Matrix3d& rot, const Direc
 // The four polarization components c (tx . u_p)(rx . e_q) of a scalar c and the world pattern
 // vectors at the observer (tx) and the radar (rx).
 Amplitudes projectPattern(Complex c, const std::array<double, 2>& tx, const std::array<double, 2>& rx);
+
+// The common frame of the Van Atta solvers (VaaSolver, LinearVaaSolver): they provide terms(),
+// the antenna mode (through + S11 self terms) and/or the short-to-matched self term -Gamma_sc s_self;
+// solve() adds an optional structural solver (not owned, world frame) coherently: the metal with
+// the ports shorted (structural_shorted: with the self term) or a structural mode as given.
+class VaaModeSolver : public Solver {
+ public:
+  std::vector<Amplitudes> solve(const Direction& radar, const std::optional<Direction>& observer,
+                                const std::vector<double>& freqs_hz, SolveStats* stats = nullptr) const override;
+  // Antenna mode only (no structural part): through + S11 self terms.
+  std::vector<Amplitudes> antennaMode(const Direction& radar, const std::optional<Direction>& observer,
+                                      const std::vector<double>& freqs_hz) const;
+  // The short-to-matched correction -Gamma_sc s_self that solve() adds to a shorted structural mode.
+  std::vector<Amplitudes> shortToMatched(const Direction& radar, const std::optional<Direction>& observer,
+                                         const std::vector<double>& freqs_hz) const;
+
+ protected:
+  // rays_per_frequency: what solve() adds to SolveStats::rays per frequency (before the structural solver's own).
+  VaaModeSolver(const Solver* structural, bool structural_shorted, size_t rays_per_frequency)
+      : structural_(structural), structuralShorted_(structural_shorted), raysPerFrequency_(rays_per_frequency) {}
+  // The antenna mode and/or the short-to-matched self term, summed per frequency (world frame).
+  virtual std::vector<Amplitudes> terms(const Direction& radar, const std::optional<Direction>& observer,
+                                        const std::vector<double>& freqs_hz, bool antenna, bool selfTerm) const = 0;
+
+ private:
+  const Solver* structural_ = nullptr;
+  bool structuralShorted_ = true;
+  size_t raysPerFrequency_ = 0;
+};
 
 }  // namespace tagforge::em

@@ -50,7 +50,8 @@ LinearVaaParams linearVaaParams(const geometry::VaaLinearTagParams& tag, int mod
 
 LinearVaaSolver::LinearVaaSolver(const LinearVaaParams& params, const Solver* structural,
                                  const Eigen::Affine3d& worldFromTag)
-    : p_(params), structural_(structural) {
+    : VaaModeSolver(structural, params.structural_shorted, static_cast<size_t>(std::max(0, params.n * params.k))),
+      p_(params) {
   rot_ = worldFromTag.linear();
   shift_ = worldFromTag.translation();
   if (!(rot_.transpose() * rot_).isApprox(Eigen::Matrix3d::Identity(), 1e-9) || rot_.determinant() < 0)
@@ -238,27 +239,6 @@ std::vector<Amplitudes> LinearVaaSolver::terms(const Direction& radar, const std
     const Complex c = lambda / std::sqrt(4 * kPi) * antennaPhase(f) * sum * columnArrayFactor(radarT, f) *
                       columnArrayFactor(obsT, f) / static_cast<double>(p_.k);
     out[fi] = projectPattern(c, eo, er);
-  }
-  return out;
-}
-
-std::vector<Amplitudes> LinearVaaSolver::antennaMode(const Direction& radar, const std::optional<Direction>& observer,
-                                                     const std::vector<double>& freqs_hz) const {
-  return terms(radar, observer, freqs_hz, true, false);
-}
-
-std::vector<Amplitudes> LinearVaaSolver::shortToMatched(const Direction& radar, const std::optional<Direction>& observer,
-                                                        const std::vector<double>& freqs_hz) const {
-  return terms(radar, observer, freqs_hz, false, true);
-}
-
-std::vector<Amplitudes> LinearVaaSolver::solve(const Direction& radar, const std::optional<Direction>& observer,
-                                               const std::vector<double>& freqs_hz, SolveStats* stats) const {
-  auto out = terms(radar, observer, freqs_hz, true, structural_ && p_.structural_shorted);
-  if (stats) stats->rays += static_cast<size_t>(p_.n * p_.k) * freqs_hz.size();
-  if (structural_) {
-    const auto st = structural_->solve(radar, observer, freqs_hz, stats);
-    for (size_t i = 0; i < out.size(); ++i) out[i] += st[i];
   }
   return out;
 }

@@ -82,6 +82,7 @@
 #include <Eigen/Geometry>
 
 #include "em/solver.h"
+#include "em/vaa_line.h"
 #include "em/vaa_model.h"  // VaaDispersion
 #include "geometry/vaa_linear_tag.h"
 
@@ -134,7 +135,7 @@ struct LinearVaaParams {
 // (lengths from the layout, substrate, width, lambda_g, patch size for the Q), line model on.
 LinearVaaParams linearVaaParams(const geometry::VaaLinearTagParams& tag, int modulator_state = 0);
 
-class LinearVaaSolver : public Solver {
+class LinearVaaSolver : public VaaModeSolver {
  public:
   // Throws std::invalid_argument on parameters outside the table above or a non-rigid transform.
   // structural: optional solver of the tag's metal in the world frame (not owned; must outlive
@@ -143,15 +144,7 @@ class LinearVaaSolver : public Solver {
   explicit LinearVaaSolver(const LinearVaaParams& params, const Solver* structural = nullptr,
                            const Eigen::Affine3d& worldFromTag = Eigen::Affine3d::Identity());
 
-  std::vector<Amplitudes> solve(const Direction& radar, const std::optional<Direction>& observer,
-                                const std::vector<double>& freqs_hz, SolveStats* stats = nullptr) const override;
   std::string method() const override { return "vaa-linear"; }
-  // Antenna mode only (no structural part): through + S11 self terms.
-  std::vector<Amplitudes> antennaMode(const Direction& radar, const std::optional<Direction>& observer,
-                                      const std::vector<double>& freqs_hz) const;
-  // The short-to-matched correction -Gamma_sc s_self that solve() adds to a shorted structural mode.
-  std::vector<Amplitudes> shortToMatched(const Direction& radar, const std::optional<Direction>& observer,
-                                         const std::vector<double>& freqs_hz) const;
   // Antenna phase reference A(f) (|A| = 1) of every antenna-mode and self term.
   Complex antennaPhase(double freq_hz) const;
   // PO amplitude of the n pitch_x x k pitch_y PEC plate at the ground (z = -lines.substrate_thickness,
@@ -195,15 +188,13 @@ class LinearVaaSolver : public Solver {
 
  private:
   LinearVaaParams p_;
-  const Solver* structural_ = nullptr;
   Eigen::Matrix3d rot_ = Eigen::Matrix3d::Identity();
   Vec3 shift_ = Vec3::Zero();
   double epsEff0_ = 1.0;
   double q_ = 0.0;
   Complex elementImpedance(double freq_hz) const;  // Z_A of the column port (z0 when matched)
-  // The antenna mode and/or the short-to-matched self term, summed per frequency.
   std::vector<Amplitudes> terms(const Direction& radar, const std::optional<Direction>& observer,
-                                const std::vector<double>& freqs_hz, bool antenna, bool selfTerm) const;
+                                const std::vector<double>& freqs_hz, bool antenna, bool selfTerm) const override;
 };
 
 }  // namespace tagforge::em

@@ -25,7 +25,7 @@ MicrostripLine lineOf(const geometry::VaaTagParams& p, double conductivity) {
 
 VaaSolver::VaaSolver(const geometry::VaaTagParams& params, VaaOptions options, const Solver* structural,
                      const Eigen::Affine3d& worldFromTag)
-    : layout_(geometry::vaaLayout(params)), options_(options), structural_(structural) {
+    : VaaModeSolver(structural, options.structural_shorted, 0), layout_(geometry::vaaLayout(params)), options_(options) {
   rot_ = worldFromTag.linear();
   if (!(rot_.transpose() * rot_).isApprox(Eigen::Matrix3d::Identity(), 1e-9) || rot_.determinant() < 0)
     throw std::invalid_argument("VaaSolver: worldFromTag must be a rotation plus a translation");
@@ -261,26 +261,6 @@ std::vector<Amplitudes> VaaSolver::terms(const Direction& radar, const std::opti
     if (antenna) sum += m.through + m.reflected;
     if (selfTerm) sum -= shortReflection(f) * m.self;
     out[fi] = projectPattern(kC0 / f / std::sqrt(4 * kPi) * antennaPhase(f) * sum, m.tx, m.rx);
-  }
-  return out;
-}
-
-std::vector<Amplitudes> VaaSolver::antennaMode(const Direction& radar, const std::optional<Direction>& observer,
-                                               const std::vector<double>& freqs_hz) const {
-  return terms(radar, observer, freqs_hz, true, false);
-}
-
-std::vector<Amplitudes> VaaSolver::shortToMatched(const Direction& radar, const std::optional<Direction>& observer,
-                                                  const std::vector<double>& freqs_hz) const {
-  return terms(radar, observer, freqs_hz, false, true);
-}
-
-std::vector<Amplitudes> VaaSolver::solve(const Direction& radar, const std::optional<Direction>& observer,
-                                         const std::vector<double>& freqs_hz, SolveStats* stats) const {
-  auto out = terms(radar, observer, freqs_hz, true, structural_ && options_.structural_shorted);
-  if (structural_) {
-    const auto st = structural_->solve(radar, observer, freqs_hz, stats);
-    for (size_t i = 0; i < out.size(); ++i) out[i] += st[i];
   }
   return out;
 }

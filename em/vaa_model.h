@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "em/solver.h"
+#include "em/vaa_line.h"
 #include "geometry/vaa_tag.h"
 
 namespace tagforge::em {
@@ -87,7 +88,7 @@ struct VaaOptions {
   bool structural_shorted = true;
 };
 
-class VaaSolver : public Solver {
+class VaaSolver : public VaaModeSolver {
  public:
   // params: the tag (completed and validated through geometry::vaaLayout; throws InputError).
   // structural: optional solver of the tag's metal in the world frame (not owned; must outlive
@@ -98,16 +99,8 @@ class VaaSolver : public Solver {
   VaaSolver(const geometry::VaaTagParams& params, VaaOptions options = {}, const Solver* structural = nullptr,
             const Eigen::Affine3d& worldFromTag = Eigen::Affine3d::Identity());
 
-  std::vector<Amplitudes> solve(const Direction& radar, const std::optional<Direction>& observer,
-                                const std::vector<double>& freqs_hz, SolveStats* stats = nullptr) const override;
   std::string method() const override { return "vaa"; }
 
-  // Antenna mode only (no structural part): through + Gamma_L self terms.
-  std::vector<Amplitudes> antennaMode(const Direction& radar, const std::optional<Direction>& observer,
-                                      const std::vector<double>& freqs_hz) const;
-  // The short-to-matched correction -Gamma_sc s_self that solve() adds to a shorted structural mode.
-  std::vector<Amplitudes> shortToMatched(const Direction& radar, const std::optional<Direction>& observer,
-                                         const std::vector<double>& freqs_hz) const;
   // Antenna phase reference A(f) (|A| = 1) shared by the through, Gamma_L and self terms.
   Complex antennaPhase(double freq_hz) const;
   // PO amplitude of the board-sized PEC plate at the ground (z = -h, tag frame) at broadside,
@@ -147,7 +140,6 @@ class VaaSolver : public Solver {
  private:
   geometry::VaaLayout layout_;
   VaaOptions options_;
-  const Solver* structural_ = nullptr;
   Eigen::Matrix3d rot_ = Eigen::Matrix3d::Identity();  // world from tag (rotation)
   std::vector<Vec3> pos_;        // element centres in the world frame, index e = i + n j
   std::vector<int> partner_;     // element index of the partner
@@ -168,9 +160,8 @@ class VaaSolver : public Solver {
   };
   bool modeSums(const Vec3& rr, const Vec3& ro, const Direction& radar, const Direction& obs, double f,
                 ModeSums& out) const;
-  // The antenna mode and/or the short-to-matched self term, summed per frequency.
   std::vector<Amplitudes> terms(const Direction& radar, const std::optional<Direction>& observer,
-                                const std::vector<double>& freqs_hz, bool antenna, bool selfTerm) const;
+                                const std::vector<double>& freqs_hz, bool antenna, bool selfTerm) const override;
 };
 
 }  // namespace tagforge::em
