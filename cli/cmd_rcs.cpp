@@ -196,6 +196,9 @@ Action registerRcs(CLI::App& app) {
     // The Van Atta structural mode became the matched one (SBR + short-to-matched self term):
     // checkpoints of the older plain sum are not reused.
     if (method == "vaa") key["vaa_structural"] = o->noStructural ? "off" : "matched";
+    // The linear solver adopted the planar physics (exact pair network, phase reference): its
+    // earlier checkpoints are not reused either.
+    if (method == "vaa" && vaaLinear) key["vaa_linear_model"] = "pair-network";
     FileSweepOptions fo;
     fo.csv_path = o->output;
     fo.fingerprint = sha256Hex(key.dump());
