@@ -145,6 +145,8 @@ class LinearVaaSolver : public VaaModeSolver {
                            const Eigen::Affine3d& worldFromTag = Eigen::Affine3d::Identity());
 
   std::string method() const override { return "vaa-linear"; }
+  // solve() (structural mode added with the short-to-matched term), antennaMode() and
+  // shortToMatched(): VaaModeSolver (em/vaa_line.h), on this solver's terms().
   // Antenna phase reference A(f) (|A| = 1) of every antenna-mode and self term.
   Complex antennaPhase(double freq_hz) const;
   // PO amplitude of the n pitch_x x k pitch_y PEC plate at the ground (z = -lines.substrate_thickness,

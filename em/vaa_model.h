@@ -100,6 +100,8 @@ class VaaSolver : public VaaModeSolver {
             const Eigen::Affine3d& worldFromTag = Eigen::Affine3d::Identity());
 
   std::string method() const override { return "vaa"; }
+  // solve() (structural mode added with the short-to-matched term), antennaMode() and
+  // shortToMatched(): VaaModeSolver (em/vaa_line.h), on this solver's terms().
 
   // Antenna phase reference A(f) (|A| = 1) shared by the through, Gamma_L and self terms.
   Complex antennaPhase(double freq_hz) const;
