@@ -629,6 +629,7 @@ Mesh finish(const ExactMesh& exact, double tol, double diag, SolidReport& report
       rounded = roundAndClean(sm, tolHere);
     }
     Mesh mesh = toMesh(rounded, "solid");
+    canonicalOrder(mesh);  // before verify(): the reported volume is summed in this order too
     SolidReport r = report;
     failure = verify(mesh, r);
     log::debug("unionPieces: finishing attempt " + std::to_string(attempt) + " (" +
@@ -639,7 +640,6 @@ Mesh finish(const ExactMesh& exact, double tol, double diag, SolidReport& report
                (failure.empty() ? std::string() : "; " + failure));
     if (failure.empty()) {
       report = r;
-      canonicalOrder(mesh);
       return mesh;
     }
     if (attempt == 1) spots = badSpots(rounded);
