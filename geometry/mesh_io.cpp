@@ -14,6 +14,18 @@
 // them (one part "mesh0" comes back); assimp's 3MF writer drops them, and its reader names each
 // object by its id ("2", "3", ...), so 3MF keeps the split into parts but not the labels.
 // Labels should hold no whitespace: OBJ group names end at the first blank.
+//
+// Crash isolation of the import (MeshImportIsolation::Child, the default; docs/hardening.md):
+//
+// | parameter                           | unit | default | valid range | what                          |
+// |-------------------------------------|------|---------|-------------|-------------------------------|
+// | TAGFORGE_MESH_IMPORT_TIMEOUT_S (env) | s    | 300     | > 0         | wall time the child may take  |
+// | TAGFORGE_TEST_MESH_IMPORT_SLEEP_S (env, test hook) | s | 0 | >= 0 | the child sleeps first     |
+//
+// The child runs assimp and collect() only: no OpenMP (a forked child must not touch the
+// parent's thread pools), nothing but malloc (which glibc makes safe after fork), then _exit so
+// no atexit handler or static destructor of the parent runs twice. Reply over a pipe: status,
+// message, the collected vertices (doubles as they are), triangles, part ids and part names.
 #include "geometry/mesh_io.h"
 
 #include <assimp/Exporter.hpp>
@@ -21,16 +33,28 @@
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <new>
+#include <sstream>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include "core/atomic_file.h"
@@ -222,6 +246,247 @@ void collect(const aiScene& scene, const aiNode& node, const Eigen::Affine3d& pa
     if (node.mChildren[i] != nullptr) collect(scene, *node.mChildren[i], xf, out);
 }
 
+
+// What the import hands back, in either process: the triangles as collect() gathered them (file
+// units, node transforms applied, not welded), or what went wrong.
+struct RawImport {
+  enum class Status : uint8_t { Ok = 0, InputFailure = 1, InternalFailure = 2 };
+  Status status = Status::Ok;
+  std::string message;  // the InputError message, or the InternalError text
+  Mesh mesh;
+  bool incomplete = false;  // AI_SCENE_FLAGS_INCOMPLETE
+};
+
+RawImport importInProcess(const std::string& path) {
+  RawImport r;
+  Assimp::Importer importer;
+  // No aiProcess_PreTransformVertices: collect() applies the node transforms itself (see there).
+  // No aiProcess_ValidateDataStructure either: it turns "no meshes" into a cryptic message, and
+  // collect() checks every index it uses.
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  if (scene == nullptr) {
+    r.status = RawImport::Status::InputFailure;
+    r.message = std::string("cannot read mesh: ") + importer.GetErrorString();
+    return r;
+  }
+  if (scene->mRootNode != nullptr)
+    collect(*scene, *scene->mRootNode, Eigen::Affine3d::Identity(), r.mesh);
+  r.incomplete = (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0;
+  return r;
+}
+
+// ---- the reply of the child: little-endian host order (same machine, same binary) ----
+constexpr char kReplyMagic[8] = {'T', 'F', 'M', 'I', 'M', 'P', '0', '1'};
+
+class ReplyWriter {
+ public:
+  void raw(const void* p, size_t n) { buf_.append(static_cast<const char*>(p), n); }
+  void u64(uint64_t v) { raw(&v, sizeof v); }
+  void str(const std::string& s) {
+    u64(s.size());
+    raw(s.data(), s.size());
+  }
+  const std::string& bytes() const { return buf_; }
+
+ private:
+  std::string buf_;
+};
+
+class ReplyReader {
+ public:
+  explicit ReplyReader(const std::string& buf) : buf_(buf) {}
+  void raw(void* p, size_t n) {
+    if (n > buf_.size() - pos_) throw InternalError("mesh import: the importer process sent a truncated reply");
+    std::memcpy(p, buf_.data() + pos_, n);
+    pos_ += n;
+  }
+  uint64_t u64() {
+    uint64_t v = 0;
+    raw(&v, sizeof v);
+    return v;
+  }
+  // A count of items of itemBytes each that must still fit in the reply (no huge allocation
+  // from a garbled length).
+  size_t count(size_t itemBytes) {
+    const uint64_t n = u64();
+    if (n > (buf_.size() - pos_) / std::max<size_t>(itemBytes, 1))
+      throw InternalError("mesh import: the importer process sent an inconsistent reply");
+    return static_cast<size_t>(n);
+  }
+  std::string str() {
+    std::string s(count(1), '\0');
+    raw(s.data(), s.size());
+    return s;
+  }
+  bool atEnd() const { return pos_ == buf_.size(); }
+
+ private:
+  const std::string& buf_;
+  size_t pos_ = 0;
+};
+
+std::string serialiseReply(const RawImport& r) {
+  ReplyWriter w;
+  w.raw(kReplyMagic, sizeof kReplyMagic);
+  w.u64(static_cast<uint64_t>(r.status));
+  w.u64(r.incomplete ? 1 : 0);
+  w.str(r.message);
+  const Mesh& m = r.mesh;
+  w.u64(m.vertices.size());
+  for (const Vec3& v : m.vertices) w.raw(v.data(), 3 * sizeof(double));
+  w.u64(m.triangles.size());
+  for (const Tri& t : m.triangles) w.raw(t.data(), sizeof(Tri));
+  w.u64(m.triPart.size());
+  w.raw(m.triPart.data(), m.triPart.size() * sizeof(uint32_t));
+  w.u64(m.partNames.size());
+  for (const std::string& name : m.partNames) w.str(name);
+  return w.bytes();
+}
+
+RawImport parseReply(const std::string& buf) {
+  ReplyReader rd(buf);
+  char magic[sizeof kReplyMagic];
+  rd.raw(magic, sizeof magic);
+  if (std::memcmp(magic, kReplyMagic, sizeof magic) != 0)
+    throw InternalError("mesh import: the importer process sent an unrecognised reply");
+  RawImport r;
+  const uint64_t status = rd.u64();
+  if (status > 2) throw InternalError("mesh import: the importer process sent an unknown status");
+  r.status = static_cast<RawImport::Status>(status);
+  r.incomplete = rd.u64() != 0;
+  r.message = rd.str();
+  Mesh& m = r.mesh;
+  m.vertices.resize(rd.count(3 * sizeof(double)));
+  for (Vec3& v : m.vertices) rd.raw(v.data(), 3 * sizeof(double));
+  m.triangles.resize(rd.count(sizeof(Tri)));
+  for (Tri& t : m.triangles) rd.raw(t.data(), sizeof(Tri));
+  m.triPart.resize(rd.count(sizeof(uint32_t)));
+  rd.raw(m.triPart.data(), m.triPart.size() * sizeof(uint32_t));
+  m.partNames.resize(rd.count(sizeof(uint64_t)));
+  for (std::string& name : m.partNames) name = rd.str();
+  if (!rd.atEnd()) throw InternalError("mesh import: the importer process sent trailing bytes");
+  m.validate();  // indices in range, one part per triangle
+  return r;
+}
+
+double envSeconds(const std::string& path, const char* name, double fallback, bool allowZero) {
+  const char* s = std::getenv(name);
+  if (s == nullptr || *s == '\0') return fallback;
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (end == s || *end != '\0' || !std::isfinite(v) || v < 0 || (!allowZero && v == 0))
+    throw InputError(path, "", std::string("cannot read mesh: environment variable ") + name + "='" + s +
+                                 "' is not a " + (allowZero ? "non-negative" : "positive") +
+                                 " number of seconds");
+  return v;
+}
+
+bool writeAll(int fd, const std::string& bytes) {
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<size_t>(n);
+  }
+  return true;
+}
+
+// The child: import, reply, _exit. Never returns.
+[[noreturn]] void runImportChild(const std::string& path, int replyFd, double sleep_s) {
+  int code = 0;
+  try {
+    if (sleep_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(sleep_s));
+    RawImport r;
+    try {
+      r = importInProcess(path);
+    } catch (const InputError& e) {
+      r = RawImport{};
+      r.status = RawImport::Status::InputFailure;
+      r.message = e.message();
+    } catch (const std::bad_alloc&) {
+      r = RawImport{};
+      r.status = RawImport::Status::InputFailure;
+      r.message = "cannot read mesh: the mesh importer (assimp) ran out of memory on this file";
+    } catch (const std::exception& e) {
+      r = RawImport{};
+      r.status = RawImport::Status::InternalFailure;
+      r.message = e.what();
+    }
+    if (!writeAll(replyFd, serialiseReply(r))) code = 1;
+  } catch (...) {
+    code = 1;
+  }
+  ::_exit(code);
+}
+
+RawImport importInChild(const std::string& path) {
+  const double timeout_s = envSeconds(path, "TAGFORGE_MESH_IMPORT_TIMEOUT_S", 300.0, false);
+  const double sleep_s = envSeconds(path, "TAGFORGE_TEST_MESH_IMPORT_SLEEP_S", 0.0, true);
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    throw InputError(path, "", std::string("cannot read mesh: cannot create a pipe to the importer process: ") +
+                                   std::strerror(errno));
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    const int err = errno;
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw InputError(path, "", std::string("cannot read mesh: cannot start the importer process: ") +
+                                   std::strerror(err));
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    runImportChild(path, fds[1], sleep_s);
+  }
+  ::close(fds[1]);
+
+  // Read the reply until end of file (the child exited or closed it) or the deadline.
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(timeout_s));
+  std::string reply;
+  bool timedOut = false;
+  char chunk[1 << 16];
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+    if (left <= 0) {
+      timedOut = true;
+      break;
+    }
+    pollfd pfd{fds[0], POLLIN, 0};
+    const int ready = ::poll(&pfd, 1, static_cast<int>(std::min<long long>(left, 1000 * 1000)));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready < 0) break;  // cannot happen for one valid fd; the wait status decides
+    if (ready == 0) continue;
+    const ssize_t n = ::read(fds[0], chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // end of file (or an error): the child is done
+    reply.append(chunk, static_cast<size_t>(n));
+  }
+  ::close(fds[0]);
+  if (timedOut) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timedOut) {
+    std::ostringstream os;
+    os << "the mesh importer (assimp) did not finish within " << timeout_s
+       << " s and was stopped: the file is malformed or too large (TAGFORGE_MESH_IMPORT_TIMEOUT_S "
+          "raises the limit)";
+    throw InputError(path, "", os.str());
+  }
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    throw InputError(path, "", "the mesh importer (assimp) aborted on this file: it is malformed or unsupported (signal " +
+                                   std::to_string(sig) + ", " + ::strsignal(sig) + ")");
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw InputError(path, "", "the mesh importer (assimp) failed on this file: it is malformed or unsupported (exit code " +
+                                   std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+  return parseReply(reply);
+}
 }  // namespace
 
 MeshFormat meshFormatFromPath(const std::string& path) {
@@ -270,7 +535,7 @@ void writeMesh(const Mesh& mesh, const std::string& path, double metres_per_unit
   writeBlobAtomically(*blob, path);
 }
 
-Mesh readMesh(const std::string& path, double metres_per_unit) {
+Mesh readMesh(const std::string& path, double metres_per_unit, MeshImportIsolation isolation) {
   TF_CHECK(std::isfinite(metres_per_unit) && metres_per_unit > 0);
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -281,20 +546,14 @@ Mesh readMesh(const std::string& path, double metres_per_unit) {
     if (!probe) throw InputError(path, "", "cannot read mesh: cannot open the file");
   }
 
-  Assimp::Importer importer;
-  // No aiProcess_PreTransformVertices: collect() applies the node transforms itself (see there).
-  // No aiProcess_ValidateDataStructure either: it turns "no meshes" into a cryptic message, and
-  // collect() checks every index it uses.
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
-  if (scene == nullptr) throw InputError(path, "", std::string("cannot read mesh: ") + importer.GetErrorString());
-  Mesh mesh;
-  if (scene->mRootNode != nullptr)
-    collect(*scene, *scene->mRootNode, Eigen::Affine3d::Identity(), mesh);
+  RawImport raw =
+      isolation == MeshImportIsolation::Child ? importInChild(path) : importInProcess(path);
+  if (raw.status == RawImport::Status::InputFailure) throw InputError(path, "", raw.message);
+  if (raw.status == RawImport::Status::InternalFailure) throw InternalError(raw.message);
+  Mesh mesh = std::move(raw.mesh);
   if (mesh.empty()) throw InputError(path, "", "mesh file holds no triangles");
   // The importer could not read everything: refuse rather than return part of the geometry.
-  if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0)
-    throw InputError(path, "", "cannot read mesh: the importer read it only in part");
+  if (raw.incomplete) throw InputError(path, "", "cannot read mesh: the importer read it only in part");
 
   mesh.scale(metres_per_unit);
   for (size_t v = 0; v < mesh.vertices.size(); ++v)

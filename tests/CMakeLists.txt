@@ -154,6 +154,7 @@ tagforge_add_tests(tagforge_tests_hardening
   SOURCES
     hardening/bad_input_test.cpp
     hardening/determinism_test.cpp
-    hardening/robustness_test.cpp)
+    hardening/robustness_test.cpp
+    hardening/mesh_isolation_test.cpp)
 target_compile_definitions(tagforge_tests_hardening PRIVATE TAGFORGE_CLI="$<TARGET_FILE:tagforge>")
 add_dependencies(tagforge_tests_hardening tagforge)
