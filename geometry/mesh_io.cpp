@@ -44,6 +44,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -421,55 +422,89 @@ bool writeAll(int fd, const std::string& bytes) {
   ::_exit(code);
 }
 
+// Splits the child's stderr: assimp's `ai_assert failure in FILE(LINE): EXPR` lines go into the
+// error message; everything else (a sanitizer report, a warning) is passed on to our stderr.
+std::string takeAssertLines(const std::string& err, std::string& rest) {
+  std::string asserts;
+  std::istringstream in(err);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("ai_assert failure in ", 0) == 0)
+      asserts += (asserts.empty() ? "" : "; ") + line.substr(0, 300);
+    else
+      rest += line + "\n";
+  }
+  return asserts;
+}
+
+struct Pipe {
+  int fd[2] = {-1, -1};
+  void closeEnd(int i) {
+    if (fd[i] >= 0) ::close(fd[i]);
+    fd[i] = -1;
+  }
+  ~Pipe() {
+    closeEnd(0);
+    closeEnd(1);
+  }
+};
+
 RawImport importInChild(const std::string& path) {
   const double timeout_s = envSeconds(path, "TAGFORGE_MESH_IMPORT_TIMEOUT_S", 300.0, false);
   const double sleep_s = envSeconds(path, "TAGFORGE_TEST_MESH_IMPORT_SLEEP_S", 0.0, true);
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0)
+  Pipe out, err;  // the reply, and the child's stderr
+  if (::pipe2(out.fd, O_CLOEXEC) != 0 || ::pipe2(err.fd, O_CLOEXEC) != 0)
     throw InputError(path, "", std::string("cannot read mesh: cannot create a pipe to the importer process: ") +
                                    std::strerror(errno));
+  std::fflush(stderr);  // nothing buffered may be written twice
   const pid_t pid = ::fork();
-  if (pid < 0) {
-    const int err = errno;
-    ::close(fds[0]);
-    ::close(fds[1]);
+  if (pid < 0)
     throw InputError(path, "", std::string("cannot read mesh: cannot start the importer process: ") +
-                                   std::strerror(err));
-  }
+                                   std::strerror(errno));
   if (pid == 0) {
-    ::close(fds[0]);
-    runImportChild(path, fds[1], sleep_s);
+    ::dup2(err.fd[1], STDERR_FILENO);
+    runImportChild(path, out.fd[1], sleep_s);
   }
-  ::close(fds[1]);
+  out.closeEnd(1);
+  err.closeEnd(1);
 
-  // Read the reply until end of file (the child exited or closed it) or the deadline.
+  // Read both pipes until end of file (the child exited) or the deadline.
   using Clock = std::chrono::steady_clock;
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                            std::chrono::duration<double>(timeout_s));
-  std::string reply;
+  constexpr size_t kMaxStderr = 1 << 20;  // keep at most 1 MB of the child's stderr
+  std::string reply, childErr;
   bool timedOut = false;
   char chunk[1 << 16];
-  for (;;) {
+  while (out.fd[0] >= 0 || err.fd[0] >= 0) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
     if (left <= 0) {
       timedOut = true;
       break;
     }
-    pollfd pfd{fds[0], POLLIN, 0};
-    const int ready = ::poll(&pfd, 1, static_cast<int>(std::min<long long>(left, 1000 * 1000)));
+    pollfd pfd[2] = {{out.fd[0], POLLIN, 0}, {err.fd[0], POLLIN, 0}};  // fd -1 is ignored
+    const int ready = ::poll(pfd, 2, static_cast<int>(std::min<long long>(left, 1000 * 1000)));
     if (ready < 0 && errno == EINTR) continue;
-    if (ready < 0) break;  // cannot happen for one valid fd; the wait status decides
-    if (ready == 0) continue;
-    const ssize_t n = ::read(fds[0], chunk, sizeof chunk);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;  // end of file (or an error): the child is done
-    reply.append(chunk, static_cast<size_t>(n));
+    if (ready < 0) break;  // cannot happen for valid fds; the wait status decides
+    for (int i = 0; i < 2; ++i) {
+      if (pfd[i].fd < 0 || pfd[i].revents == 0) continue;
+      Pipe& p = i == 0 ? out : err;
+      const ssize_t n = ::read(p.fd[0], chunk, sizeof chunk);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {  // end of file (or an error): the child is done with it
+        p.closeEnd(0);
+        continue;
+      }
+      std::string& to = i == 0 ? reply : childErr;
+      if (i == 0 || to.size() < kMaxStderr) to.append(chunk, static_cast<size_t>(n));
+    }
   }
-  ::close(fds[0]);
   if (timedOut) ::kill(pid, SIGKILL);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  std::string rest;
+  const std::string asserts = takeAssertLines(childErr, rest);
+  if (!rest.empty()) std::fwrite(rest.data(), 1, rest.size(), stderr);
   if (timedOut) {
     std::ostringstream os;
     os << "the mesh importer (assimp) did not finish within " << timeout_s
@@ -480,11 +515,13 @@ RawImport importInChild(const std::string& path) {
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
     throw InputError(path, "", "the mesh importer (assimp) aborted on this file: it is malformed or unsupported (signal " +
-                                   std::to_string(sig) + ", " + ::strsignal(sig) + ")");
+                                   std::to_string(sig) + ", " + ::strsignal(sig) +
+                                   (asserts.empty() ? "" : "; assimp: " + asserts) + ")");
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw InputError(path, "", "the mesh importer (assimp) failed on this file: it is malformed or unsupported (exit code " +
                                    std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+  if (!asserts.empty()) std::fprintf(stderr, "%s\n", asserts.c_str());  // not expected: pass it on
   return parseReply(reply);
 }
 }  // namespace

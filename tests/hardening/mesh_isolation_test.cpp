@@ -3,6 +3,7 @@
 // no output, earlier outputs intact), and a good file imports bit for bit as in-process.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <chrono>
@@ -78,8 +79,13 @@ TEST_F(MeshIsolation, KnownAssimpAbortsExit2ThroughMeshAndRcs) {
   for (const char* name : {"assimp_3mf_zip_ai_assert_abort", "assimp_off_triangulate_ai_assert_abort"}) {
     const fs::path in = reproducer(name);
     const std::vector<std::string> pieces = {"error: " + in.string() + ": ",
-                                             "the mesh importer (assimp) aborted on this file", "signal 6"};
+                                             "the mesh importer (assimp) aborted on this file", "signal 6",
+                                             "assimp: ai_assert failure in ./code/"};
     expectRefused("mesh " + in.string() + " -o " + path("out.stl").string(), pieces);
+    // assimp's assert line is folded into the message: stderr is the one error line.
+    const RunResult r = run("mesh " + in.string() + " -o " + path("out.stl").string());
+    EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     expectRefused("rcs " + in.string() + " --freq 79GHz --theta 0 --method po -o " + path("out.csv").string(), pieces);
   }
 }
@@ -108,6 +114,8 @@ TEST_F(MeshIsolation, AbortInTheChildIsAnInputError) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), in.string());
     EXPECT_NE(e.message().find("aborted on this file"), std::string::npos) << e.message();
+    EXPECT_NE(e.message().find("ai_assert failure in ./code/PostProcessing/TriangulateProcess.cpp"), std::string::npos)
+        << e.message();
   }
 }
 
