@@ -5,7 +5,7 @@
 #   2) harmless through the isolated CLI path: `tagforge mesh FILE -o out.stl` gives exit 2 (the
 #      child process absorbs it) with "error: FILE: ...".
 # Anything else (a stack without libassimp, another exit code) is a bug in tagforge: exit 1.
-# One line per artifact, then the distinct signatures (first libassimp frame). With --keep, one
+# One line per artifact, then the distinct signatures (the ai_assert, else the first libassimp frame). With --keep, one
 # reproducer per new signature is copied to tests/fuzz/known/assimp_fuzz_<n>.
 #   tests/fuzz/classify_crashes.sh [--keep] ARTIFACT_DIR [FUZZ_BIN] [TAGFORGE_BIN]
 set -uo pipefail
@@ -28,9 +28,9 @@ for f in "$dir"/*; do
   # 1) the in-process stack
   timeout 60 "$fuzz" -timeout=20 -rss_limit_mb=2048 "$f" >"$tmp/replay.txt" 2>&1
   replay_rc=$?
-  assimp_frame=$(grep -m1 -E '^ +#[0-9]+ .*libassimp' "$tmp/replay.txt" | sed -E 's/^ +#[0-9]+ 0x[0-9a-f]+ in //')
+  assimp_frame=$(grep -E '^ +#[0-9]+ .*libassimp' "$tmp/replay.txt" | grep -m1 -oE 'libassimp\.so[.0-9]*\+0x[0-9a-f]+')
   kind=$(grep -m1 -oE 'ERROR: (libFuzzer|AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer): [a-z-]+( [a-z-]+)?' "$tmp/replay.txt" | sed 's/ERROR: //')
-  assert=$(grep -m1 -oE 'ai_assert[^"]*|Assertion[^"]*' "$tmp/replay.txt" | head -c 160)
+  assert=$(grep -m1 -oE 'ai_assert failure in .*|Assertion .* failed' "$tmp/replay.txt" | head -c 160)
   # 2) the CLI
   e=${ext[$(( $(head -c1 "$f" | od -An -tu1) % 6 ))]}
   in="$tmp/input.$e"
@@ -44,10 +44,11 @@ for f in "$dir"/*; do
   if [[ -z $assimp_frame && $replay_rc -ne 0 ]]; then verdict="NOT-IN-ASSIMP"; bad=1; fi
   if [[ $cli_rc -ne 2 || -e $tmp/out.stl ]]; then verdict="CLI-EXIT-$cli_rc"; bad=1; fi
   echo "$(basename "$f") .$e [$kind] $verdict: replay rc $replay_rc, cli rc $cli_rc, ${assert:+$assert, }frame: ${assimp_frame:-none}; cli: $msg"
-  sig=$(sed -E 's/\+0x[0-9a-f]+//; s/ \(.*//' <<<"${assimp_frame:-none}")
+  # The signature: assimp's assert (file, line, expression), else the first libassimp frame.
+  sig=${assert:-${assimp_frame:-none}}
   [[ -n ${sigfile[$sig]:-} ]] || sigfile[$sig]=$f
 done
-echo "-- distinct signatures (first libassimp frame):"
+echo "-- distinct signatures (ai_assert, else first libassimp frame):"
 n=$(ls tests/fuzz/known | grep -c '^assimp_fuzz_')
 for sig in "${!sigfile[@]}"; do
   echo "$sig   e.g. $(basename "${sigfile[$sig]}")"

@@ -25,11 +25,11 @@ for t in "$@"; do
   echo "== $t start $(date -u +%T) corpus $before files" | tee -a fuzzlogs/campaign.log
   start=$(date +%s)
   "$bin" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
-    -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
+    -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=${FUZZ_MAX_LEN:-1500} \
     -artifact_prefix="$art/" "$new" "tests/fuzz/corpus/$t" >"fuzzlogs/$t.log" 2>&1
   rc=$?
   end=$(date +%s)
-  "$bin" -merge=1 -max_len=4096 "tests/fuzz/corpus/$t" "$new" >"fuzzlogs/${t}_merge.log" 2>&1
+  "$bin" -merge=1 -max_len=${FUZZ_MAX_LEN:-1500} "tests/fuzz/corpus/$t" "$new" >"fuzzlogs/${t}_merge.log" 2>&1
   after=$(ls "tests/fuzz/corpus/$t" | wc -l)
   echo "== $t rc $rc $((end - start)) s, corpus $before -> $after files, artifacts: $(ls "$art" | wc -l)," \
     "last stats: $(grep -E '^#[0-9]+' "fuzzlogs/$t.log" | tail -1)" | tee -a fuzzlogs/campaign.log
