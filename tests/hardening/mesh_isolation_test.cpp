@@ -99,7 +99,14 @@ TEST_F(MeshIsolation, EveryKnownReproducerExit2) {
     const std::string name = e.path().filename().string();
     if (name.rfind("assimp_", 0) != 0) continue;  // seed_* are good files
     const fs::path in = reproducer(name);
-    expectRefused("mesh " + in.string() + " -o " + path("out.stl").string(), {"error: " + in.string() + ": "});
+    // Some are importer hangs (assimp_fuzz_hang_*): a short limit keeps the test fast.
+    const auto before = snapshot();
+    const RunResult r = run("mesh " + in.string() + " -o " + path("out.stl").string(), "TAGFORGE_MESH_IMPORT_TIMEOUT_S=3");
+    EXPECT_EQ(r.code, 2) << name << "\nstderr: " << r.err;
+    EXPECT_EQ(r.err.rfind("error: " + in.string() + ": ", 0), 0u) << name << "\nstderr: " << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_EQ(snapshot(), before) << name << ": a failed run changed the folder";
+    fs::remove(in);
     ++n;
   }
   EXPECT_GE(n, 3u) << "the known reproducers are missing from " << knownDir();
