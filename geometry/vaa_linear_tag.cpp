@@ -240,10 +240,7 @@ std::vector<SolidPiece> vaaLinearPieces(const VaaLinearTagParams& params, const 
   auto copper = [&](const Vec2& lo, const Vec2& hi, double z0, double z1, const std::string& part) {
     out.push_back({makeBox(Vec3(lo.x(), lo.y(), z0), Vec3(hi.x(), hi.y(), z1), part), "copper", p.copper_density});
   };
-  out.push_back({makeBox(Vec3(lay.board_lo.x(), lay.board_lo.y(), -h), Vec3(lay.board_hi.x(), lay.board_hi.y(), 0.0),
-                         "substrate"),
-                 p.substrate_material, p.substrate_density});
-  copper(lay.board_lo, lay.board_hi, -h - t, -h, "ground");
+  addBoardPieces(out, lay.board_lo, lay.board_hi, h, t, p.substrate_material, p.substrate_density, p.copper_density);
   const Vec2 half(0.5 * p.patch_width, 0.5 * p.patch_length);
   const double intoPatch = std::min(0.5 * p.line_width, 0.5 * p.patch_length);
   for (int i = 0; i < p.n; ++i) {

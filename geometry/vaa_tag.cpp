@@ -512,6 +512,13 @@ double vaaPieceFeedOverlap(const VaaTagParams& p) {
   return std::min(0.5 * p.line_width, 0.5 * (p.patch_length - p.inset_depth));
 }
 
+void addBoardPieces(std::vector<SolidPiece>& out, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double h,
+                    double t, const std::string& substrateMaterial, double substrateDensity, double copperDensity) {
+  out.push_back({makeBox(Vec3(lo.x(), lo.y(), -h), Vec3(hi.x(), hi.y(), 0.0), "substrate"), substrateMaterial,
+                 substrateDensity});
+  out.push_back({makeBox(Vec3(lo.x(), lo.y(), -h - t), Vec3(hi.x(), hi.y(), -h), "ground"), "copper", copperDensity});
+}
+
 std::vector<SolidPiece> vaaPieces(const VaaTagParams& params, const FabricationParams& /*fab*/) {
   const VaaLayout lay = vaaLayout(params);
   const VaaTagParams& p = lay.params;
@@ -520,10 +527,7 @@ std::vector<SolidPiece> vaaPieces(const VaaTagParams& params, const FabricationP
   auto copper = [&](const Vec2& lo, const Vec2& hi, double z0, double z1, const std::string& part) {
     out.push_back({makeBox(Vec3(lo.x(), lo.y(), z0), Vec3(hi.x(), hi.y(), z1), part), "copper", p.copper_density});
   };
-  out.push_back({makeBox(Vec3(lay.board_lo.x(), lay.board_lo.y(), -h), Vec3(lay.board_hi.x(), lay.board_hi.y(), 0.0),
-                         "substrate"),
-                 p.substrate_material, p.substrate_density});
-  copper(lay.board_lo, lay.board_hi, -h - t, -h, "ground");
+  addBoardPieces(out, lay.board_lo, lay.board_hi, h, t, p.substrate_material, p.substrate_density, p.copper_density);
   for (int j = 0; j < p.m; ++j)
     for (int i = 0; i < p.n; ++i)
       for (const auto& poly : patchPolygons(lay, i, j)) {

@@ -104,6 +104,10 @@ Mesh makeVaaTag(const VaaTagParams& p);
 // pieces overlap in volume or share faces, never an edge only. The fabrication block is ignored
 // (the board has its own materials).
 std::vector<SolidPiece> vaaPieces(const VaaTagParams& p, const FabricationParams& fab);
+// The two pieces every printed board starts with: the substrate slab (z in [-h, 0]) and the
+// ground copper under it (z in [-h - t, -h]), over the board rectangle [lo, hi].
+void addBoardPieces(std::vector<SolidPiece>& out, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double h,
+                    double t, const std::string& substrateMaterial, double substrateDensity, double copperDensity);
 double vaaPieceFeedOverlap(const VaaTagParams& completed);
 
 // Completes the closed-form defaults and routes the lines. Throws InputError (pointer relative
