@@ -7,10 +7,27 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "geometry/solid.h"
 #include "tagforge/version.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <string>
 
 int main(int argc, char** argv) {
   using namespace tagforge;
+  // The fabrication solid's union runs in a fresh copy of this executable (geometry/solid.h:
+  // CGAL's result depends on the heap layout); this is that copy's entry point.
+  if (argc >= 2 && std::string(argv[1]) == geometry::kSolidHelperArg) {
+    if (argc >= 3) log::setLevel(static_cast<log::Level>(std::atoi(argv[2])));
+    return geometry::solidHelperMain();
+  }
+  {
+    char self[4096];
+    const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n > 0) geometry::setSolidHelperExecutable(std::string(self, static_cast<size_t>(n)));
+  }
   CLI::App app{"tagforge: design passive radar tags and prove they work"};
   app.set_version_flag("--version", kVersion);
   app.require_subcommand(1);

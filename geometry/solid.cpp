@@ -651,7 +651,7 @@ Mesh finish(const ExactMesh& exact, double tol, double diag, SolidReport& report
 
 // ---------------------------------------------------------------- public API
 
-Solid unionPieces(const std::vector<SolidPiece>& pieces) {
+Solid unionPiecesInProcess(const std::vector<SolidPiece>& pieces) {
   if (pieces.empty()) throw InternalError("unionPieces: no pieces to union");
 
   // Group by material, in order of first appearance.

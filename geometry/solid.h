@@ -32,7 +32,21 @@ struct Solid {
 };
 
 // Unions the pieces and verifies the result; throws tagforge::InternalError when a check fails.
+// CGAL's corefinement pairs boxes in address order (Box_intersection_d::ID_FROM_BOX_ADDRESS), so
+// the triangulation of the same union depends on the heap layout of the process: after OpenMP
+// work (a `design` run with 1 or 2 threads) the MilliSign solid came out with 6,792 or 6,794
+// triangles. A freshly started process has the same heap history for the same input, so when a
+// helper executable is set (the tagforge CLI sets itself), the union runs in a new copy of it
+// (geometry/solid_process.cpp) and the written solid is a function of the pieces only; otherwise
+// (library and Python use) it runs in this process.
 Solid unionPieces(const std::vector<SolidPiece>& pieces);
+Solid unionPiecesInProcess(const std::vector<SolidPiece>& pieces);
+// Path of an executable whose main() hands `argv[1] == kSolidHelperArg` to solidHelperMain();
+// "" = union in process.
+void setSolidHelperExecutable(const std::string& path);
+inline constexpr const char* kSolidHelperArg = "__union-pieces";
+// The helper side: pieces on stdin, the Solid (or the error) on stdout; returns the exit code.
+int solidHelperMain();
 
 // CGAL checks on any mesh (used by tests and by `info` on imported meshes).
 bool cgalIsClosed(const Mesh& m);
