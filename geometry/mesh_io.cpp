@@ -298,6 +298,7 @@ class ReplyReader {
  public:
   explicit ReplyReader(const std::string& buf) : buf_(buf) {}
   void raw(void* p, size_t n) {
+    if (n == 0) return;  // an empty vector's data() may be null: memcpy must not see it
     if (n > buf_.size() - pos_) throw InternalError("mesh import: the importer process sent a truncated reply");
     std::memcpy(p, buf_.data() + pos_, n);
     pos_ += n;

@@ -103,7 +103,14 @@ TEST_F(MeshIsolation, EveryKnownReproducerExit2) {
     const auto before = snapshot();
     const RunResult r = run("mesh " + in.string() + " -o " + path("out.stl").string(), "TAGFORGE_MESH_IMPORT_TIMEOUT_S=3");
     EXPECT_EQ(r.code, 2) << name << "\nstderr: " << r.err;
-    EXPECT_EQ(r.err.rfind("error: " + in.string() + ": ", 0), 0u) << name << "\nstderr: " << r.err;
+    const std::string line = "error: " + in.string() + ": ";
+    if (std::getenv("TAGFORGE_SANITIZED")) {
+      // Instrumented, the child's ASan prints its own report of a crash inside assimp (passed
+      // through to stderr) before it dies: the error line then follows that report.
+      EXPECT_TRUE(r.err.rfind(line, 0) == 0 || r.err.find("\n" + line) != std::string::npos) << name << "\nstderr: " << r.err;
+    } else {
+      EXPECT_EQ(r.err.rfind(line, 0), 0u) << name << "\nstderr: " << r.err;
+    }
     EXPECT_TRUE(r.out.empty()) << r.out;
     EXPECT_EQ(snapshot(), before) << name << ": a failed run changed the folder";
     fs::remove(in);
