@@ -1,6 +1,6 @@
 // tagforge rcs INPUT --freq 79GHz[,...] --theta 0:90:1 --phi 0 [--pol VV,HH,VH,HV] [--method sbr|po]
 //   [--rays-per-lambda 10] [--max-bounces 10] [--bistatic-theta T --bistatic-phi P]
-//   [--bistatic-mode reciprocal|one-way] [--units mm]
+//   [--bistatic-mode reciprocal|one-way] [--method vaa --modulator-state 0|1|modulated] [--units mm]
 //   -o map.csv [--checkpoint-chunk N] [--json]
 // Streams through a checkpoint map.csv.ckpt (em/sweep.h sweepToFile): killed and rerun with the
 // same arguments it resumes; under `mpirun -np N` (or `srun`) the directions are split across
@@ -48,7 +48,7 @@ Action registerRcs(CLI::App& app) {
     double raysPerLambda = 10.0;
     double maxRays = kDefaultMaxRays, maxFacets = kDefaultMaxFacets, maxDirections = kDefaultMaxDirections;  // [hardening] cli/limits.h
     int maxBounces = 10;
-    int modulatorState = 0;
+    std::string modulatorState = "0";
     size_t checkpointChunk = 0;
     bool noStructural = false;
     bool json = false;
@@ -66,8 +66,10 @@ Action registerRcs(CLI::App& app) {
                   "vaa (Van Atta antenna mode + matched structural mode: SBR of the metal, ports shorted, "
                   "plus the elements' self term; docs/em-vaa.md)")
       ->check(CLI::IsMember({"auto", "sbr", "po", "vaa"}));
-  cmd->add_option("--modulator-state", o->modulatorState, "Van Atta modulator state 0 or 1 (FSK switch)")
-      ->check(CLI::Range(0, 1));
+  cmd->add_option("--modulator-state", o->modulatorState,
+                  "Van Atta modulator: 0 or 1 (the FSK switch's state; default 0), or modulated: the modulated return "
+                  "(s0 - s1) / 2 that an FSK reader demodulates (the structural mode cancels; docs/em-vaa.md)")
+      ->check(CLI::IsMember({"0", "1", "modulated"}));
   cmd->add_flag("--no-structural", o->noStructural, "Van Atta: antenna mode only, without the structural mode (the metal's SBR solution and "
                 "the short-to-matched self term)");
   cmd->add_option("--rays-per-lambda", o->raysPerLambda, "SBR ray density at the highest frequency (default 10)")
@@ -146,7 +148,14 @@ Action registerRcs(CLI::App& app) {
     if (method == "vaa" && !vaa && !vaaLinear)
       throw InputError(o->input, "/type",
                        "--method vaa needs a vaa_tag spec or a vaa_linear_tag spec (the antenna mode comes from its pair table)");
+    const bool modulated = o->modulatorState == "modulated";
+    const int state = modulated ? 0 : std::stoi(o->modulatorState);
+    if (modulated && method != "vaa")
+      throw InputError("--modulator-state", "", "modulated needs the Van Atta model (a vaa_tag or vaa_linear_tag spec, --method auto or vaa)");
+    if (modulated && o->noStructural)
+      log::info("rcs: --no-structural has no effect with --modulator-state modulated (the structural mode cancels in s0 - s1)");
     std::unique_ptr<Solver> structural, solver;
+    std::vector<std::unique_ptr<VaaModeSolver>> states;  // --modulator-state modulated: both states' antenna modes
     if (method == "po") {
       checkPoFacetCount(in.surface, 299792458.0 / fmax / 4, o->maxFacets);
       solver = std::make_unique<PoSolver>(in.surface, PoOptions{299792458.0 / fmax / 4, 0});
@@ -156,15 +165,21 @@ Action registerRcs(CLI::App& app) {
       auto sbr = std::make_unique<SbrSolver>(in.surface, so);
       sbr->setMaxRays(o->maxRays);
       structural = std::move(sbr);
-      if (method == "vaa" && vaaLinear) {
-        // Same switches as the planar path: the modulator state, and the metal's SBR as structural mode.
-        solver = std::make_unique<LinearVaaSolver>(linearVaaParams(*vaaLinear, o->modulatorState),
-                                                   o->noStructural ? nullptr : structural.get(), in.spec->worldFromShape);
-      } else if (method == "vaa") {
+      // The modulated return needs no structural solver (it cancels).
+      const Solver* st = o->noStructural || modulated ? nullptr : structural.get();
+      auto vaaSolver = [&](int k) -> std::unique_ptr<VaaModeSolver> {
+        if (vaaLinear)  // same switches as the planar path
+          return std::make_unique<LinearVaaSolver>(linearVaaParams(*vaaLinear, k), st, in.spec->worldFromShape);
         VaaOptions vo;
-        vo.modulator_state = o->modulatorState;
-        solver = std::make_unique<VaaSolver>(*vaa, vo, o->noStructural ? nullptr : structural.get(),
-                                             in.spec->worldFromShape);
+        vo.modulator_state = k;
+        return std::make_unique<VaaSolver>(*vaa, vo, st, in.spec->worldFromShape);
+      };
+      if (method == "vaa" && modulated) {
+        states.push_back(vaaSolver(0));
+        states.push_back(vaaSolver(1));
+        solver = std::make_unique<ModulatedVaaSolver>(*states[0], *states[1]);
+      } else if (method == "vaa") {
+        solver = vaaSolver(state);
       } else {
         solver = std::move(structural);
       }
@@ -181,17 +196,24 @@ Action registerRcs(CLI::App& app) {
     m.tool_version = kVersion;
     m.input = o->input;
     m.input_sha256 = sha256FileHex(o->input);
-    const bool rays = method == "sbr" || (method == "vaa" && !o->noStructural);
+    const bool rays = method == "sbr" || (method == "vaa" && !o->noStructural && !modulated);
     m.rays_per_lambda = rays ? o->raysPerLambda : 0.0;
     m.max_bounces = rays ? o->maxBounces : 1;
-    if (method == "vaa") m.extra["modulator_state"] = o->modulatorState;
+    if (method == "vaa") {
+      if (modulated) {
+        m.extra["modulator_state"] = "modulated";
+        m.extra["modulated_return"] = "(s0 - s1) / 2";
+      } else {
+        m.extra["modulator_state"] = state;
+      }
+    }
     if (rays && spec.observer) m.extra["bistatic_mode"] = o->bistaticMode;
     m.extra["triangles"] = in.surface.numTriangles();
     // What the results depend on (the grid is added by sweepToFile): a checkpoint of other
     // arguments or another input is not reused.
     Json key = {{"tool_version", kVersion}, {"input_sha256", m.input_sha256}, {"scale", scale},
                 {"method", method}, {"rays_per_lambda", o->raysPerLambda}, {"max_bounces", o->maxBounces},
-                {"modulator_state", o->modulatorState}, {"no_structural", o->noStructural},
+                {"modulator_state", modulated ? Json("modulated") : Json(state)}, {"no_structural", o->noStructural},
                 {"sidecar_extra", m.extra}};
     // The Van Atta structural mode became the matched one (SBR + short-to-matched self term):
     // checkpoints of the older plain sum are not reused.

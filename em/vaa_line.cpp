@@ -135,4 +135,15 @@ std::vector<Amplitudes> VaaModeSolver::solve(const Direction& radar, const std::
   return out;
 }
 
+std::vector<Amplitudes> ModulatedVaaSolver::solve(const Direction& radar, const std::optional<Direction>& observer,
+                                                  const std::vector<double>& freqs_hz, SolveStats* stats) const {
+  auto out = s0_.antennaMode(radar, observer, freqs_hz);
+  const auto b = s1_.antennaMode(radar, observer, freqs_hz);
+  for (size_t i = 0; i < out.size(); ++i)
+    for (Pol p : kAllPols) out[i][p] = 0.5 * (out[i][p] - b[i][p]);
+  if (stats) stats->rays += (s0_.raysPerFrequency() + s1_.raysPerFrequency()) * freqs_hz.size();
+  return out;
+}
+
 }  // namespace tagforge::em
+

@@ -97,6 +97,8 @@ class VaaModeSolver : public Solver {
   // The short-to-matched correction -Gamma_sc s_self that solve() adds to a shorted structural mode.
   std::vector<Amplitudes> shortToMatched(const Direction& radar, const std::optional<Direction>& observer,
                                          const std::vector<double>& freqs_hz) const;
+  // What solve() adds to SolveStats::rays per frequency for the array terms (pairs evaluated).
+  size_t raysPerFrequency() const { return raysPerFrequency_; }
 
  protected:
   // rays_per_frequency: what solve() adds to SolveStats::rays per frequency (before the structural solver's own).
@@ -110,6 +112,29 @@ class VaaModeSolver : public Solver {
   const Solver* structural_ = nullptr;
   bool structuralShorted_ = true;
   size_t raysPerFrequency_ = 0;
+};
+
+// The modulated (FSK) return of a Van Atta tag, the part of the backscatter that a reader which
+// demodulates the tag's switching sees (Hawkeye's HD-FMCW puts everything unmodulated in the
+// clutter bins):
+//   s_mod = (s(state 0) - s(state 1)) / 2,   sigma_mod = |s_mod|^2,
+// the differential RCS of backscatter RFID (for an ideal lossless 180-degree switch on a matched
+// array s_mod is the antenna mode, sigma_mod the antenna-mode RCS; a square-wave switching puts
+// (2/pi)^2 of it in the first harmonic, a readout factor not included here). The structural mode
+// (the metal with the ports shorted) and the short-to-matched self term do not depend on the
+// modulator and cancel exactly, so only the two states' antennaMode() are evaluated: the
+// structural solvers of state0/state1, if any, are never called. Both solvers must describe the
+// same tag and placement (not owned; they must outlive this object). method() is state0's.
+class ModulatedVaaSolver : public Solver {
+ public:
+  ModulatedVaaSolver(const VaaModeSolver& state0, const VaaModeSolver& state1) : s0_(state0), s1_(state1) {}
+  std::vector<Amplitudes> solve(const Direction& radar, const std::optional<Direction>& observer,
+                                const std::vector<double>& freqs_hz, SolveStats* stats = nullptr) const override;
+  std::string method() const override { return s0_.method(); }
+
+ private:
+  const VaaModeSolver& s0_;
+  const VaaModeSolver& s1_;
 };
 
 }  // namespace tagforge::em

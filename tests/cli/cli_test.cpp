@@ -275,6 +275,43 @@ TEST_F(Cli, RcsOnVaaTagUsesTheVanAttaModelAndModulatorFlipsIt) {
   EXPECT_NE(bad.err.find("--method vaa needs a vaa_tag spec"), std::string::npos) << bad.err;
 }
 
+// --modulator-state modulated: (s0 - s1)/2 of the full solutions (SBR structural mode in both
+// states, which cancels), recorded in the sidecar; refused without the Van Atta model.
+TEST_F(Cli, RcsModulatedReturnIsHalfTheStateDifference) {
+  const std::string spec = std::string(TAGFORGE_SOURCE_DIR) + "/examples/hawkeye_vaa_4x4.json";
+  auto map = [&](const std::string& extra, const std::string& name) {
+    const RunResult r = run("rcs " + spec + " --freq 24GHz,24.125GHz --theta 0:40:20 --phi 0,90 --rays-per-lambda 4 -o " +
+                            (dir_ / name).string() + " --json " + extra);
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::vector<std::complex<double>> s;
+    const Json j = Json::parse(r.out);
+    for (const auto& x : j["samples"]) s.emplace_back(x["s_re"].get<double>(), x["s_im"].get<double>());
+    return s;
+  };
+  const auto m0 = map("", "s0.csv"), m1 = map("--modulator-state 1", "s1.csv"), mm = map("--modulator-state modulated", "mod.csv");
+  const Json side = Json::parse(slurp(dir_ / "mod.json")), side1 = Json::parse(slurp(dir_ / "s1.json"));
+  EXPECT_EQ(side["extra"]["modulator_state"], "modulated") << side.dump();
+  EXPECT_EQ(side1["extra"]["modulator_state"], 1) << side1.dump();
+  ASSERT_EQ(mm.size(), 2u * 3u * 2u * 4u);
+  ASSERT_EQ(m0.size(), mm.size());
+  ASSERT_EQ(m1.size(), mm.size());
+  double largest = 0;
+  for (size_t i = 0; i < mm.size(); ++i) {
+    largest = std::max(largest, std::abs(mm[i]));
+    EXPECT_LE(std::abs(mm[i] - 0.5 * (m0[i] - m1[i])), 1e-9 * (std::abs(m0[i]) + std::abs(m1[i])) + 1e-15)
+        << "sample " << i << ": modulated " << mm[i] << ", states " << m0[i] << " / " << m1[i];
+  }
+  EXPECT_GT(largest, 0.05);  // -11.7 dBsm antenna mode at broadside
+  const RunResult bad = run("rcs " + write("tri.json", R"({"type": "trihedral", "a1": 0.02, "a2": 0.02, "a3": 0.02})").string() +
+                            " --freq 79GHz --theta 0 --modulator-state modulated -o " + (dir_ / "x.csv").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("modulated needs the Van Atta model"), std::string::npos) << bad.err;
+  const RunResult bad2 = run("rcs " + spec + " --freq 24GHz --theta 0 --modulator-state 2 -o " + (dir_ / "y.csv").string());
+  EXPECT_EQ(bad2.code, 2) << bad2.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "y.csv"));
+}
+
 // ---- design
 
 TEST_F(Cli, DesignWritesTheFolderAndPrintsTheChosenParameters) {

@@ -60,8 +60,8 @@ double platePo(double ax, double ay, double f, double th_deg, double ph_deg) {
 struct CutGain {
   double meanDbEnvelope = 0, ratioOfMeansDb = 0, meanDbRaw = 0;
 };
-CutGain cutGain(const VaaSolver& s, double ph_deg, Pol p, double lo, double hi, double step = 0.5) {
-  const double ax = s.boardWidth(), ay = s.boardHeight();
+// s: any solver of the tag; ax, ay: the board (the equal-sized plate).
+CutGain cutGain(const Solver& s, double ax, double ay, double ph_deg, Pol p, double lo, double hi, double step = 0.5) {
   const double lambda = kC0 / kF0, k = 2 * kPiT / lambda;
   const double a = std::abs(std::cos(degToRad(ph_deg))) > 0.5 ? ax : ay;
   double sumDb = 0, sumRaw = 0, sv = 0, sp = 0;
@@ -82,6 +82,9 @@ CutGain cutGain(const VaaSolver& s, double ph_deg, Pol p, double lo, double hi, 
       ++n;
     }
   return {sumDb / n, 10 * std::log10(sv / sp), sumRaw / n};
+}
+CutGain cutGain(const VaaSolver& s, double ph_deg, Pol p, double lo, double hi, double step = 0.5) {
+  return cutGain(s, s.boardWidth(), s.boardHeight(), ph_deg, p, lo, hi, step);
 }
 
 // Full 10 dB beamwidth of the monostatic response in a cut (deg), scanning out from broadside.
@@ -415,6 +418,92 @@ TEST(VaaHawkeye, MeanGainWithPoStructuralMode) {
   // docs/em-vaa.md) but the elevation cut stays the wider one, as measured.
   EXPECT_NEAR(bwAz, 90.0, 20.0);
   EXPECT_GT(bwEl, bwAz);
+}
+
+// The modulated (FSK) return (s0 - s1)/2 (em/vaa_line.h ModulatedVaaSolver). With the PO
+// structural mode in both states it equals the difference of the full solutions: the structural
+// mode and the short-to-matched term cancel (to rounding; at broadside the structural part is the
+// larger one).
+TEST(VaaModulated, StructuralModeCancels) {
+  const auto params = hawkeye();
+  const PoSolver po(geometry::makeVaaTag(params), PoOptions{kC0 / kF0 / 8, 1});
+  VaaOptions o0, o1;
+  o0.modulator_loss_db = o1.modulator_loss_db = {0.3, 1.17};
+  o1.modulator_state = 1;
+  const VaaSolver f0(params, o0, &po), f1(params, o1, &po), a0(params, o0), a1(params, o1);
+  const ModulatedVaaSolver mod(a0, a1);
+  EXPECT_EQ(mod.method(), "vaa");
+  const std::vector<double> freqs{24.0e9, kF0, 24.25e9};
+  int checked = 0;
+  for (auto [th, ph] : {std::pair{0.0, 0.0}, {12.0, 0.0}, {35.0, 90.0}, {50.0, 210.0}}) {
+    const Direction d{degToRad(th), degToRad(ph)};
+    const auto full0 = f0.solve(d, std::nullopt, freqs), full1 = f1.solve(d, std::nullopt, freqs);
+    const auto m = mod.solve(d, std::nullopt, freqs);
+    for (size_t fi = 0; fi < freqs.size(); ++fi)
+      for (Pol p : kAllPols) {
+        const Complex want = 0.5 * (full0[fi][p] - full1[fi][p]);
+        const double scale = std::abs(full0[fi][p]) + std::abs(full1[fi][p]);
+        if (scale < 1e-9) continue;
+        ++checked;
+        EXPECT_LE(std::abs(m[fi][p] - want), 1e-12 * scale)
+            << polName(p) << " theta " << th << " phi " << ph << " f " << freqs[fi] << ": modulated " << m[fi][p]
+            << " vs (full0 - full1)/2 " << want;
+      }
+  }
+  EXPECT_GE(checked, 24);
+  // Bistatic too (the structural mode is state-independent for any pair of directions).
+  const Direction rad{degToRad(20), 0}, obs{degToRad(30), degToRad(60)};
+  const auto b0 = f0.solve(rad, obs, {kF0}), b1 = f1.solve(rad, obs, {kF0}), bm = mod.solve(rad, obs, {kF0});
+  for (Pol p : kAllPols)
+    EXPECT_LE(std::abs(bm[0][p] - 0.5 * (b0[0][p] - b1[0][p])), 1e-12 * (std::abs(b0[0][p]) + std::abs(b1[0][p])) + 1e-18)
+        << polName(p);
+}
+
+// Hand check: on the matched array at f0 (element matched, so Gamma_L = 0 in both states), an
+// ideal 180-degree switch with state-1 insertion loss IL gives s_mod = s0 (1 + 10^(-IL/20)) / 2;
+// with no loss s_mod is the antenna mode itself, at every angle.
+TEST(VaaModulated, IdealSwitchIsTheAntennaMode) {
+  for (double il : {0.0, 1.17}) {
+    VaaOptions o0, o1;
+    o0.modulator_loss_db = o1.modulator_loss_db = {0.0, il};
+    o1.modulator_state = 1;
+    const VaaSolver a0(hawkeye(), o0), a1(hawkeye(), o1);
+    const ModulatedVaaSolver mod(a0, a1);
+    const double factor = 0.5 * (1 + std::pow(10.0, -il / 20));
+    for (auto [th, ph] : {std::pair{0.0, 0.0}, {30.0, 0.0}, {45.0, 90.0}, {25.0, 45.0}})
+      for (Pol p : kAllPols) {
+        const Complex s0 = amp(a0, th, ph, p);
+        if (std::abs(s0) < 1e-9) continue;
+        expectComplexNear(amp(mod, th, ph, p), factor * s0, 1e-9,
+                          "IL " + std::to_string(il) + " dB, " + polName(p) + " theta " + std::to_string(th) + " phi " +
+                              std::to_string(ph));
+      }
+  }
+}
+
+// Hawkeye Fig. 4 on the modulated return, the signal Hawkeye's reader sees: HD-FMCW puts every
+// unmodulated echo, the tag's structural mode included, in the clutter bins (Hawkeye section 4).
+// The 10 dB beamwidths (90 / 140 deg, accept +-20) and the mean gain over the equal-sized plate
+// (|theta| 10..60 deg in both cuts; 17.2 dB, accept 14..20) are checked with Hawkeye's modulator
+// loss (<= 1.17 dB, here 1.17 in both states). The static total (antenna + structural) is the
+// other number printed by VaaHawkeye.MeanGainWithPoStructuralMode.
+TEST(VaaHawkeye, ModulatedReturnBeamwidthsAndMeanGain) {
+  VaaOptions o0, o1;
+  o0.modulator_loss_db = o1.modulator_loss_db = {1.17, 1.17};
+  o1.modulator_state = 1;
+  const VaaSolver a0(hawkeye(), o0), a1(hawkeye(), o1);
+  const ModulatedVaaSolver mod(a0, a1);
+  const double az = beamwidth10(mod, 0, Pol::HH), el = beamwidth10(mod, 90, Pol::VV);
+  const auto gAz = cutGain(mod, a0.boardWidth(), a0.boardHeight(), 0, Pol::HH, 10, 60, 0.05);
+  const auto gEl = cutGain(mod, a0.boardWidth(), a0.boardHeight(), 90, Pol::VV, 10, 60, 0.05);
+  const double mean = 0.5 * (gAz.meanDbRaw + gEl.meanDbRaw);
+  std::cout << "[ VaaHawkeye ] modulated return (s0 - s1)/2, modulator loss 1.17 dB: 10 dB beamwidths azimuth " << az
+            << " deg, elevation " << el << " deg (Hawkeye 90 / 140); mean gain over plate, |theta| 10..60 deg: azimuth "
+            << gAz.meanDbRaw << " dB, elevation " << gEl.meanDbRaw << " dB, mean " << mean << " dB (Hawkeye 17.2)\n";
+  EXPECT_NEAR(az, 90.0, 20.0) << "azimuth (xz-plane, HH) 10 dB beamwidth of the modulated return";
+  EXPECT_NEAR(el, 140.0, 20.0) << "elevation (yz-plane, VV) 10 dB beamwidth of the modulated return";
+  EXPECT_GE(mean, 14.0) << "azimuth " << gAz.meanDbRaw << " dB, elevation " << gEl.meanDbRaw << " dB";
+  EXPECT_LE(mean, 20.0) << "azimuth " << gAz.meanDbRaw << " dB, elevation " << gEl.meanDbRaw << " dB";
 }
 
 // The table in docs/em-vaa.md: Fig. 4 numbers against the ground-taper exponent q and the
