@@ -14,4 +14,5 @@ add_executable(tagforge
   cmd_fab.cpp
   input.cpp
   limits.cpp)
+tagforge_glue_o1(tagforge)
 target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design tagforge::readout tagforge::report CLI11::CLI11 tagforge::warnings)

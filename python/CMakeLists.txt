@@ -33,6 +33,7 @@ pybind11_add_module(tagforge_python MODULE NO_EXTRAS
   bind_em.cpp
   bind_design.cpp
   bind_readout.cpp)
+tagforge_glue_o1(tagforge_python)
 set_target_properties(tagforge_python PROPERTIES
   OUTPUT_NAME tagforge
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
