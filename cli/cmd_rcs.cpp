@@ -20,11 +20,8 @@
 #include "core/log.h"
 #include "core/mpi.h"
 #include "core/sha256.h"
-#include "em/po_solver.h"
-#include "em/sbr.h"
+#include "em/rcs_solver.h"
 #include "em/sweep.h"
-#include "em/vaa_linear.h"
-#include "em/vaa_model.h"
 #include "tagforge/version.h"
 
 namespace tagforge::cli {
@@ -66,7 +63,7 @@ Action registerRcs(CLI::App& app) {
                   "vaa (Van Atta antenna mode + matched structural mode: SBR of the metal, ports shorted, "
                   "plus the elements' self term; docs/em-vaa.md)")
       ->check(CLI::IsMember({"auto", "sbr", "po", "vaa"}));
-  cmd->add_option("--modulator-state", o->modulatorState,
+  CLI::Option* stateOpt = cmd->add_option("--modulator-state", o->modulatorState,
                   "Van Atta modulator: 0 or 1 (the FSK switch's state; default 0), or modulated: the modulated return "
                   "(s0 - s1) / 2 that an FSK reader demodulates (the structural mode cancels; docs/em-vaa.md)")
       ->check(CLI::IsMember({"0", "1", "modulated"}));
@@ -91,7 +88,7 @@ Action registerRcs(CLI::App& app) {
   cmd->add_option("--checkpoint-chunk", o->checkpointChunk,
                   "Directions per checkpoint chunk (default 0: automatic, about 2 s of work)");
   cmd->add_flag("--json", o->json, "Print the samples and a summary as one JSON object on stdout");
-  return [o, unitsOpt]() {
+  return [o, unitsOpt, stateOpt]() {
     const mpi::Session mpiSession;  // `mpirun -np N tagforge rcs ...` splits the directions
     const auto freqs = listFlag("--freq", o->freq, Quantity::Frequency);
     for (double f : freqs)
@@ -140,50 +137,24 @@ Action registerRcs(CLI::App& app) {
     Input in = loadInput(o->input, scale);
     const double fmax = *std::max_element(freqs.begin(), freqs.end());
     warnIfImplausiblyLarge(o->input, in.surface, fmax, o->raysPerLambda);
-    const geometry::VaaTagParams* vaa = in.spec ? std::get_if<geometry::VaaTagParams>(&in.spec->shape) : nullptr;
-    const geometry::VaaLinearTagParams* vaaLinear =
-        in.spec ? std::get_if<geometry::VaaLinearTagParams>(&in.spec->shape) : nullptr;
-    std::string method = o->method;
-    if (method == "auto") method = vaa || vaaLinear ? "vaa" : "sbr";
-    if (method == "vaa" && !vaa && !vaaLinear)
-      throw InputError(o->input, "/type",
-                       "--method vaa needs a vaa_tag spec or a vaa_linear_tag spec (the antenna mode comes from its pair table)");
-    const bool modulated = o->modulatorState == "modulated";
-    const int state = modulated ? 0 : std::stoi(o->modulatorState);
-    if (modulated && method != "vaa")
-      throw InputError("--modulator-state", "", "modulated needs the Van Atta model (a vaa_tag or vaa_linear_tag spec, --method auto or vaa)");
-    if (modulated && o->noStructural)
-      log::info("rcs: --no-structural has no effect with --modulator-state modulated (the structural mode cancels in s0 - s1)");
-    std::unique_ptr<Solver> structural, solver;
-    std::vector<std::unique_ptr<VaaModeSolver>> states;  // --modulator-state modulated: both states' antenna modes
-    if (method == "po") {
+    RcsSolverRequest rq;
+    rq.method = o->method;
+    rq.max_freq_hz = fmax;
+    rq.rays_per_lambda = o->raysPerLambda;
+    rq.max_bounces = o->maxBounces;
+    rq.bistatic = o->bistaticMode == "one-way" ? BistaticMode::OneWay : BistaticMode::Reciprocal;
+    rq.max_rays = o->maxRays;
+    rq.modulator_state = o->modulatorState;
+    rq.modulator_state_given = stateOpt->count() > 0;
+    rq.structural = !o->noStructural;
+    // The PO facet limit is checked before the PO solver subdivides the mesh.
+    if (resolveRcsMethod(o->method, in.spec ? &*in.spec : nullptr, o->input) == "po")
       checkPoFacetCount(in.surface, 299792458.0 / fmax / 4, o->maxFacets);
-      solver = std::make_unique<PoSolver>(in.surface, PoOptions{299792458.0 / fmax / 4, 0});
-    } else {
-      SbrOptions so{o->raysPerLambda, o->maxBounces, 0};
-      so.bistatic = o->bistaticMode == "one-way" ? BistaticMode::OneWay : BistaticMode::Reciprocal;
-      auto sbr = std::make_unique<SbrSolver>(in.surface, so);
-      sbr->setMaxRays(o->maxRays);
-      structural = std::move(sbr);
-      // The modulated return needs no structural solver (it cancels).
-      const Solver* st = o->noStructural || modulated ? nullptr : structural.get();
-      auto vaaSolver = [&](int k) -> std::unique_ptr<VaaModeSolver> {
-        if (vaaLinear)  // same switches as the planar path
-          return std::make_unique<LinearVaaSolver>(linearVaaParams(*vaaLinear, k), st, in.spec->worldFromShape);
-        VaaOptions vo;
-        vo.modulator_state = k;
-        return std::make_unique<VaaSolver>(*vaa, vo, st, in.spec->worldFromShape);
-      };
-      if (method == "vaa" && modulated) {
-        states.push_back(vaaSolver(0));
-        states.push_back(vaaSolver(1));
-        solver = std::make_unique<ModulatedVaaSolver>(*states[0], *states[1]);
-      } else if (method == "vaa") {
-        solver = vaaSolver(state);
-      } else {
-        solver = std::move(structural);
-      }
-    }
+    const RcsSolverSet solvers = makeRcsSolver(in.surface, in.spec ? &*in.spec : nullptr, rq, o->input, "--modulator-state");
+    const std::string& method = solvers.method;
+    if (solvers.modulated && o->noStructural)
+      log::info("rcs: --no-structural has no effect with --modulator-state modulated (the structural mode cancels in s0 - s1)");
+    const Solver& solver = *solvers.solver;
     const bool tty = ::isatty(2) && log::level() <= log::Level::Info;
     auto progress = [tty](size_t done, size_t total) {
       if (!tty) return;
@@ -196,36 +167,30 @@ Action registerRcs(CLI::App& app) {
     m.tool_version = kVersion;
     m.input = o->input;
     m.input_sha256 = sha256FileHex(o->input);
-    const bool rays = method == "sbr" || (method == "vaa" && !o->noStructural && !modulated);
+    const bool rays = solvers.rays;
     m.rays_per_lambda = rays ? o->raysPerLambda : 0.0;
     m.max_bounces = rays ? o->maxBounces : 1;
-    if (method == "vaa") {
-      if (modulated) {
-        m.extra["modulator_state"] = "modulated";
-        m.extra["modulated_return"] = "(s0 - s1) / 2";
-      } else {
-        m.extra["modulator_state"] = state;
-      }
-    }
+    m.extra.update(solvers.sidecarExtra());
     if (rays && spec.observer) m.extra["bistatic_mode"] = o->bistaticMode;
     m.extra["triangles"] = in.surface.numTriangles();
     // What the results depend on (the grid is added by sweepToFile): a checkpoint of other
     // arguments or another input is not reused.
     Json key = {{"tool_version", kVersion}, {"input_sha256", m.input_sha256}, {"scale", scale},
                 {"method", method}, {"rays_per_lambda", o->raysPerLambda}, {"max_bounces", o->maxBounces},
-                {"modulator_state", modulated ? Json("modulated") : Json(state)}, {"no_structural", o->noStructural},
+                {"modulator_state", solvers.modulated ? Json("modulated") : Json(solvers.state)}, {"no_structural", o->noStructural},
                 {"sidecar_extra", m.extra}};
     // The Van Atta structural mode became the matched one (SBR + short-to-matched self term):
     // checkpoints of the older plain sum are not reused.
     if (method == "vaa") key["vaa_structural"] = o->noStructural ? "off" : "matched";
     // The linear solver adopted the planar physics (exact pair network, phase reference): its
     // earlier checkpoints are not reused either.
-    if (method == "vaa" && vaaLinear) key["vaa_linear_model"] = "pair-network";
+    if (method == "vaa" && std::holds_alternative<geometry::VaaLinearTagParams>(in.spec->shape))
+      key["vaa_linear_model"] = "pair-network";
     FileSweepOptions fo;
     fo.csv_path = o->output;
     fo.fingerprint = sha256Hex(key.dump());
     fo.chunk = o->checkpointChunk;
-    const FileSweepResult r = sweepToFile(*solver, spec, m, fo, progress);
+    const FileSweepResult r = sweepToFile(solver, spec, m, fo, progress);
     if (!mpi::isRoot()) return 0;
     if (r.restarted) log::warn("rcs: the checkpoint did not match these arguments; all directions recomputed");
     if (r.reused > 0)

@@ -11,7 +11,7 @@
 // | rays_per_lambda | -    | 10               | [1, 100]                             |
 // | max_bounces     | -    | 10               | [1, 50]                              |
 // | bistatic_deg    | deg  | None             | (theta_s, phi_s) of the receiver     |
-// | modulator_state | -    | 0                | 0 or 1 (vaa)                         |
+// | modulator_state | -    | 0                | 0, 1 or "modulated" ((s0 - s1)/2) (vaa) |
 // | structural      | -    | True             | vaa: add the metal's SBR solution    |
 // | units           | -    | "m"              | length unit of a mesh file (3MF: mm) |
 // | threads         | -    | 0 (all)          | >= 0; results do not depend on it    |
@@ -21,12 +21,9 @@
 #include <memory>
 
 #include "core/error.h"
-#include "em/po_solver.h"
 #include "em/rcs_map.h"
-#include "em/sbr.h"
+#include "em/rcs_solver.h"
 #include "em/sweep.h"
-#include "em/vaa_linear.h"
-#include "em/vaa_model.h"
 #include "python/convert.h"
 #include "python/mesh_arg.h"
 #include "tagforge/version.h"
@@ -110,7 +107,7 @@ pyb::dict metaDict(const RcsMap& map) {
 
 RcsMap runRcs(const pyb::object& input, const pyb::object& freqObj, const pyb::object& thetaObj,
               const pyb::object& phiObj, const pyb::object& polsObj, std::string method, double raysPerLambda,
-              int maxBounces, const pyb::object& bistatic, int modulatorState, bool structuralOn,
+              int maxBounces, const pyb::object& bistatic, const pyb::object& modulatorStateObj, bool structuralOn,
               const pyb::object& unitsObj, int threads, const pyb::object& output) {
   constexpr double deg = kPi / 180.0;
   SweepSpec spec;
@@ -124,7 +121,15 @@ RcsMap runRcs(const pyb::object& input, const pyb::object& freqObj, const pyb::o
   spec.pols = polList(polsObj);
   if (!(raysPerLambda >= 1 && raysPerLambda <= 100)) throw InputError("rays_per_lambda", "", "must lie in [1, 100]");
   if (maxBounces < 1 || maxBounces > 50) throw InputError("max_bounces", "", "must lie in [1, 50]");
-  if (modulatorState < 0 || modulatorState > 1) throw InputError("modulator_state", "", "must be 0 or 1");
+  // 0, 1 or "modulated" (also "0" / "1"): em/rcs_solver.h checks the value.
+  std::string modulatorState;
+  if (pyb::isinstance<pyb::str>(modulatorStateObj)) {
+    modulatorState = modulatorStateObj.cast<std::string>();
+  } else if (pyb::isinstance<pyb::int_>(modulatorStateObj) && !pyb::isinstance<pyb::bool_>(modulatorStateObj)) {
+    modulatorState = std::to_string(modulatorStateObj.cast<long long>());
+  } else {
+    throw InputError("modulator_state", "", "expected 0, 1 or \"modulated\"");
+  }
   if (threads < 0) throw InputError("threads", "", "must be >= 0 (0: all OpenMP threads)");
   spec.threads = threads;
   if (!bistatic.is_none()) {
@@ -147,47 +152,34 @@ RcsMap runRcs(const pyb::object& input, const pyb::object& freqObj, const pyb::o
         throw InputError(outPath, "", "the map (or its sidecar " + sidecarPath(outPath) + ") would overwrite the input " + in.input);
   }
   if (in.surface.empty()) throw InputError(in.input, "", "the geometry has no faces");
-  const geometry::VaaTagParams* vaa = in.spec ? std::get_if<geometry::VaaTagParams>(&in.spec->shape) : nullptr;
-  const auto* vaaLinear = in.spec ? std::get_if<geometry::VaaLinearTagParams>(&in.spec->shape) : nullptr;
-  if (method == "auto") method = vaa || vaaLinear ? "vaa" : "sbr";
-  if (method != "sbr" && method != "po" && method != "vaa")
-    throw InputError("method", "", "expected auto, sbr, po or vaa, got \"" + method + "\"");
-  if (method == "vaa" && !vaa && !vaaLinear)
-    throw InputError(in.input, "/type",
-                     "method vaa needs a vaa_tag spec or a vaa_linear_tag spec (the antenna mode comes from its pair table)");
   const double fmax = *std::max_element(spec.freqs_hz.begin(), spec.freqs_hz.end());
 
   SweepResult r;
+  RcsSolverSet solvers;
   {
     // The sweep runs on OpenMP threads that never touch Python.
     pyb::gil_scoped_release release;
-    std::unique_ptr<Solver> structural, solver;
-    if (method == "po") {
-      solver = std::make_unique<PoSolver>(in.surface, PoOptions{kSpeedOfLight / fmax / 4, 0});
-    } else {
-      structural = std::make_unique<SbrSolver>(in.surface, SbrOptions{raysPerLambda, maxBounces, 0});
-      if (method == "vaa" && vaaLinear) {  // as `tagforge rcs` (cli/cmd_rcs.cpp)
-        solver = std::make_unique<LinearVaaSolver>(linearVaaParams(*vaaLinear, modulatorState),
-                                                   structuralOn ? structural.get() : nullptr, in.spec->worldFromShape);
-      } else if (method == "vaa") {
-        VaaOptions vo;
-        vo.modulator_state = modulatorState;
-        solver = std::make_unique<VaaSolver>(*vaa, vo, structuralOn ? structural.get() : nullptr, in.spec->worldFromShape);
-      } else {
-        solver = std::move(structural);
-      }
-    }
-    r = runSweep(*solver, spec);
+    // As `tagforge rcs` (cli/cmd_rcs.cpp): the same factory.
+    RcsSolverRequest rq;
+    rq.method = method;
+    rq.max_freq_hz = fmax;
+    rq.rays_per_lambda = raysPerLambda;
+    rq.max_bounces = maxBounces;
+    rq.modulator_state = modulatorState;
+    rq.modulator_state_given = modulatorState != "0";
+    rq.structural = structuralOn;
+    solvers = makeRcsSolver(in.surface, in.spec ? &*in.spec : nullptr, rq, in.input, "modulator_state");
+    r = runSweep(*solvers.solver, spec);
   }
   // The sidecar facts exactly as `tagforge rcs` records them.
   RcsMapMeta& m = r.map.meta;
   m.tool_version = kVersion;
   m.input = in.input;
   m.input_sha256 = in.input_sha256;
-  const bool rays = method == "sbr" || (method == "vaa" && structuralOn);
+  const bool rays = solvers.rays;
   m.rays_per_lambda = rays ? raysPerLambda : 0.0;
   m.max_bounces = rays ? maxBounces : 1;
-  if (method == "vaa") m.extra["modulator_state"] = modulatorState;
+  m.extra.update(solvers.sidecarExtra());
   m.extra.update(Json{{"rays", r.stats.rays}, {"ray_bounces", r.stats.ray_bounces}, {"occlusion_rays", r.stats.occlusion_rays},
                       {"triangles", in.surface.numTriangles()}, {"directions", r.directions}});
   if (!outPath.empty()) writeRcsMap(r.map, outPath);

@@ -272,7 +272,7 @@ TEST_F(Cli, RcsOnVaaTagUsesTheVanAttaModelAndModulatorFlipsIt) {
   const RunResult bad = run("rcs " + write("tri.json", R"({"type": "trihedral", "a1": 0.02, "a2": 0.02, "a3": 0.02})").string() +
                             " --freq 79GHz --theta 0 --method vaa -o " + (dir_ / "x.csv").string());
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("--method vaa needs a vaa_tag spec"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("method vaa needs a vaa_tag spec"), std::string::npos) << bad.err;
 }
 
 // --modulator-state modulated: (s0 - s1)/2 of the full solutions (SBR structural mode in both
@@ -308,8 +308,10 @@ TEST_F(Cli, RcsModulatedReturnIsHalfTheStateDifference) {
   EXPECT_NE(bad.err.find("modulated needs the Van Atta model"), std::string::npos) << bad.err;
   const RunResult bad2 = run("rcs " + spec + " --freq 24GHz --theta 0 --modulator-state 2 -o " + (dir_ / "y.csv").string());
   EXPECT_EQ(bad2.code, 2) << bad2.err;
-  EXPECT_FALSE(fs::exists(dir_ / "x.csv"));
-  EXPECT_FALSE(fs::exists(dir_ / "y.csv"));
+  const RunResult bad3 = run("rcs " + spec + " --freq 24GHz --theta 0 --method sbr --modulator-state 1 -o " + (dir_ / "z.csv").string());
+  EXPECT_EQ(bad3.code, 2) << bad3.err;
+  EXPECT_NE(bad3.err.find("a modulator state needs the Van Atta model"), std::string::npos) << bad3.err;
+  for (const char* f : {"x.csv", "y.csv", "z.csv"}) EXPECT_FALSE(fs::exists(dir_ / f)) << f;
 }
 
 // ---- design

@@ -258,6 +258,30 @@ class RcsTest(TempDirTest):
         two = tf.rcs(spec, 79e9, [10, 30, 50], [0, 45], pols="VV", rays_per_lambda=3, threads=2)
         np.testing.assert_array_equal(one.s, two.s)
 
+    @unittest.skipUnless(CLI, "TAGFORGE_CLI not set")
+    def test_modulated_return_equals_the_cli(self):
+        """modulator_state="modulated": (s0 - s1)/2, the same map as `tagforge rcs --modulator-state modulated`."""
+        spec = example("hawkeye_vaa_4x4.json")
+        a, b = self.path("cli.csv"), self.path("py.csv")
+        run_cli("rcs", spec, "--freq", "24.125GHz", "--theta", "0:40:20", "--phi", "0,90", "--modulator-state", "modulated",
+                "-o", a)
+        m = tf.rcs(spec, 24.125e9, "0:40:20", [0, 90], modulator_state="modulated", output=b, threads=1)
+        with open(a, "rb") as fa, open(b, "rb") as fb:
+            self.assertEqual(fa.read(), fb.read(), "CSV bytes differ between the CLI and tagforge.rcs")
+        self.assertEqual(m.meta["extra"]["modulator_state"], "modulated")
+        s0 = tf.rcs(spec, 24.125e9, "0:40:20", [0, 90], modulator_state=0, rays_per_lambda=4)
+        s1 = tf.rcs(spec, 24.125e9, "0:40:20", [0, 90], modulator_state=1, rays_per_lambda=4)
+        scale = np.abs(s0.s) + np.abs(s1.s)
+        self.assertTrue(np.all(np.abs(m.s - 0.5 * (s0.s - s1.s)) <= 1e-9 * scale + 1e-15))
+        for bad in (2, "both", 1.5):
+            with self.assertRaises(tf.InputError) as cm:
+                tf.rcs(spec, 24.125e9, 0, modulator_state=bad)
+            self.assertEqual(cm.exception.file, "modulator_state")
+        with self.assertRaises(tf.InputError) as cm:
+            tf.rcs(example("cr_millisign.json"), 79e9, 0, modulator_state=1)
+        self.assertIn("needs the Van Atta model", str(cm.exception))
+
+
 
 class DesignTest(TempDirTest):
     @classmethod
