@@ -125,8 +125,9 @@ RcsMap runRcs(const pyb::object& input, const pyb::object& freqObj, const pyb::o
   std::string modulatorState;
   if (pyb::isinstance<pyb::str>(modulatorStateObj)) {
     modulatorState = modulatorStateObj.cast<std::string>();
-  } else if (pyb::isinstance<pyb::int_>(modulatorStateObj) && !pyb::isinstance<pyb::bool_>(modulatorStateObj)) {
-    modulatorState = std::to_string(modulatorStateObj.cast<long long>());
+  } else if (PyIndex_Check(modulatorStateObj.ptr()) && !pyb::isinstance<pyb::bool_>(modulatorStateObj)) {
+    // Python and numpy integers (anything with __index__), not bools.
+    modulatorState = std::to_string(pyb::int_(modulatorStateObj).cast<long long>());
   } else {
     throw InputError("modulator_state", "", "expected 0, 1 or \"modulated\"");
   }

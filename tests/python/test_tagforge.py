@@ -273,7 +273,9 @@ class RcsTest(TempDirTest):
         s1 = tf.rcs(spec, 24.125e9, "0:40:20", [0, 90], modulator_state=1, rays_per_lambda=4)
         scale = np.abs(s0.s) + np.abs(s1.s)
         self.assertTrue(np.all(np.abs(m.s - 0.5 * (s0.s - s1.s)) <= 1e-9 * scale + 1e-15))
-        for bad in (2, "both", 1.5):
+        np.testing.assert_array_equal(tf.rcs(spec, 24.125e9, 20, modulator_state=np.int64(1), structural=False).s,
+                                      tf.rcs(spec, 24.125e9, 20, modulator_state="1", structural=False).s)
+        for bad in (2, "both", 1.5, True):
             with self.assertRaises(tf.InputError) as cm:
                 tf.rcs(spec, 24.125e9, 0, modulator_state=bad)
             self.assertEqual(cm.exception.file, "modulator_state")
