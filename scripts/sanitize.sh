@@ -27,7 +27,7 @@ export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 # Shorter workloads for the few tests that honour it (docs/hardening.md).
 export TAGFORGE_SANITIZED=1
 # Slowest under the sanitizers (measured 90-195 s each, docs/hardening.md); they run in the normal stage.
-slow='Compare\.|Cli\.DesignWritesTheFolderAndPrintsTheChosenParameters$|Design\.MilliSignExample$|report_render_chromium$|FskProcess\.RangingAccuracyVsCrbOutdoor$|CheckExamples\.'
+slow='Compare\.|Cli\.DesignWritesTheFolderAndPrintsTheChosenParameters$|Design\.MilliSignExample$|report_render_chromium$|FskProcess\.RangingAccuracyVsCrbOutdoor$|CheckExamples\.|VaaHawkeye\.MeanGainWithPoStructuralMode$|LocalizeMultilaterate\.HawkeyeLayoutCovarianceMatchesMonteCarlo$'
 # Not meaningful instrumented (docs/hardening.md): peak RSS under ASan's shadow memory; Open MPI's
 # runtime leaks at exit from dlopened components LSan cannot symbolize; the install test links
 # the instrumented static libraries into a consumer built without the sanitizer runtime.
