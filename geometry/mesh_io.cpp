@@ -26,6 +26,7 @@
 // parent's thread pools), nothing but malloc (which glibc makes safe after fork), then _exit so
 // no atexit handler or static destructor of the parent runs twice. Reply over a pipe: status,
 // message, the collected vertices (doubles as they are), triangles, part ids and part names.
+#include "geometry/fd_io.h"
 #include "geometry/mesh_io.h"
 
 #include <assimp/Exporter.hpp>
@@ -384,16 +385,6 @@ double envSeconds(const std::string& path, const char* name, double fallback, bo
   return v;
 }
 
-bool writeAll(int fd, const std::string& bytes) {
-  size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    done += static_cast<size_t>(n);
-  }
-  return true;
-}
 
 // The child: import, reply, _exit. Never returns.
 [[noreturn]] void runImportChild(const std::string& path, int replyFd, double sleep_s) {
@@ -416,7 +407,7 @@ bool writeAll(int fd, const std::string& bytes) {
       r.status = RawImport::Status::InternalFailure;
       r.message = e.what();
     }
-    if (!writeAll(replyFd, serialiseReply(r))) code = 1;
+    if (!writeAllFd(replyFd, serialiseReply(r))) code = 1;
   } catch (...) {
     code = 1;
   }

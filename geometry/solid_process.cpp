@@ -16,6 +16,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "geometry/fd_io.h"
 #include "geometry/solid.h"
 
 extern char** environ;
@@ -94,13 +95,7 @@ struct Reader {
 };
 
 void writeAll(int fd, const std::string& s) {
-  size_t done = 0;
-  while (done < s.size()) {
-    const ssize_t n = ::write(fd, s.data() + done, s.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw InternalError(std::string("unionPieces helper: write failed: ") + std::strerror(errno));
-    done += static_cast<size_t>(n);
-  }
+  if (!writeAllFd(fd, s)) throw InternalError(std::string("unionPieces helper: write failed: ") + std::strerror(errno));
 }
 
 std::string readAll(int fd) {
