@@ -14,7 +14,7 @@
 #include <random>
 #include <vector>
 
-#include "readout/fsk.h"
+#include "readout/fsk/fsk.h"
 
 namespace {
 

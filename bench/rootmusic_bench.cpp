@@ -7,8 +7,8 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "readout/range_fft.h"
-#include "readout/rootmusic.h"
+#include "readout/slant/range_fft.h"
+#include "readout/slant/rootmusic.h"
 
 namespace {
 

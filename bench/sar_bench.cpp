@@ -1,4 +1,4 @@
-// SAR readout (readout/sar.h), drone-SAR paper scenarios:
+// SAR readout (readout/sar/sar.h), drone-SAR paper scenarios:
 //   BM_SarMatchFullGrid: the matching function (Eq. 9) over the full 2 m x 2 m, 1 cm hypothesis grid
 //     (201 x 201 = 40401 hypotheses) of the Fig. 2a L-shape (81 readings; Arg 405: the Table II
 //     fluctuating path). Counter evals/s = hypotheses x readings per second.
@@ -10,7 +10,7 @@
 #include <string>
 
 #include "core/units.h"
-#include "readout/sar.h"
+#include "readout/sar/sar.h"
 
 namespace {
 

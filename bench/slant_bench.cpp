@@ -19,11 +19,11 @@
 #include <vector>
 
 #include "readout/radar.h"
-#include "readout/range_fft.h"
-#include "readout/rootmusic.h"
-#include "readout/scene.h"
-#include "readout/slant.h"
-#include "readout/synth.h"
+#include "readout/slant/range_fft.h"
+#include "readout/slant/rootmusic.h"
+#include "readout/slant/scene.h"
+#include "readout/slant/slant.h"
+#include "readout/slant/synth.h"
 
 namespace {
 

@@ -4,14 +4,14 @@
 //   [--capture FILE [--radar-config FILE] [--capture-format ti|neutral] [--ti-layout xwr16xx|xwr14xx]]
 // tagforge readout fsk SCENARIO [--trials N] [--seed S] [--capture FILE [--capture-format tinyrad|neutral]]
 // --capture: recorded IF (docs/readout-capture.md) instead of the synthesis, same processing.
-// The slant-range readout (readout/slant.h) of a cr_array_tag spec or a design.json written by
+// The slant-range readout (readout/slant/slant.h) of a cr_array_tag spec or a design.json written by
 // `tagforge design` (its tag and radar). The CR amplitudes come from --cr-map (an RCS map of the
 // mounted CR unit, e.g. `tagforge rcs` of examples/cr_millisign.json) or, by default, from SBR of
 // the mounted CR unit per look direction.
 // --at: one position; --json prints {"decoded", "expected", "detection_rate", "snr_db", "ber",
 //   "range_error_m", "azimuth_error_deg", "elevation_error_deg", "frames", "tags": [...]};
 //   exit 1 when the first tag's most frequent decoding is not its bits.
-// --range/--theta/--phi: the readability map CSV (readout/readability.h) written atomically to -o.
+// --range/--theta/--phi: the readability map CSV (readout/slant/readability.h) written atomically to -o.
 #include <unistd.h>
 
 #include <cmath>
@@ -31,10 +31,10 @@
 #include "design/rules.h"
 #include "em/rcs_map.h"
 #include "geometry/spec.h"
-#include "readout/fsk_scenario.h"
-#include "readout/readability.h"
-#include "readout/slant.h"
-#include "readout/capture.h"
+#include "readout/fsk/fsk_scenario.h"
+#include "readout/slant/readability.h"
+#include "readout/slant/slant.h"
+#include "readout/capture/capture.h"
 #include "cli/slant_setup.h"
 #include "tagforge/version.h"
 
@@ -212,9 +212,9 @@ Action registerReadout(CLI::App& app) {
   slant->add_option("--frames", o->frames, "Frames per position (detection rate over them)")->check(CLI::Range(1, 100000));
   slant->add_option("--seed", o->seed, "Noise seed");
   slant->add_option("--engine", o->engine, "rootmusic (default) or fft (the range-FFT baseline)");
-  slant->add_option("--scene", o->scene, "Scene JSON: clutter, ground, weather, velocity, more tags (readout/scene.h)");
+  slant->add_option("--scene", o->scene, "Scene JSON: clutter, ground, weather, velocity, more tags (readout/slant/scene.h)");
   slant->add_option("--radar", o->radar, "Radar JSON ({\"preset\": \"ti-iwr1443\", ...overrides}); default: the design's radar or ti-iwr1443");
-  slant->add_option("--processing", o->processing, "Processing JSON (readout/slant.h table)");
+  slant->add_option("--processing", o->processing, "Processing JSON (readout/slant/slant.h table)");
   slant->add_option("--cr-map", o->crMap, "RCS map (CSV + sidecar) of the mounted CR unit; default: SBR per look direction");
   slant->add_option("--rays-per-lambda", o->raysPerLambda, "SBR density for the CR unit (default 10)")->check(CLI::Range(1.0, 100.0));
   slant->add_option("--cloud", o->cloud, "With --at: write the last frame's point cloud (CSV) to this file");
@@ -236,7 +236,7 @@ Action registerReadout(CLI::App& app) {
   };
   auto fo = std::make_shared<FskOpts>();
   CLI::App* fsk = cmd->add_subcommand("fsk", "Hawkeye HD-FMCW ranging and localization of FSK-modulated (Van Atta) tags");
-  fsk->add_option("SCENARIO", fo->scenario, "Scenario JSON (readout/fsk_scenario.h): radars, tags, clutter, mode")->required();
+  fsk->add_option("SCENARIO", fo->scenario, "Scenario JSON (readout/fsk/fsk_scenario.h): radars, tags, clutter, mode")->required();
   fsk->add_option("--trials", fo->trials, "Independent noisy interrogations (errors pooled)")->check(CLI::Range(1, 100000));
   fsk->add_option("--seed", fo->seed, "Noise seed");
   fsk->add_option("--estimator", fo->estimator, "paper (zero-pad 128 T, peak) or refined (default: Newton-refined DTFT peak)");
@@ -338,7 +338,7 @@ Action registerReadout(CLI::App& app) {
     sa.raysPerLambda = o->raysPerLambda;
     sa.directSbr = o->directSbr;
     sa.directFrequencies = o->directFrequencies;
-    // A recorded capture (readout/capture.h): its configuration gives the radar, its frames replace
+    // A recorded capture (readout/capture/capture.h): its configuration gives the radar, its frames replace
     // the synthesis; --at is the nominal geometry (the truth for the metrics).
     std::shared_ptr<readout::CaptureCube> capture;
     std::function<readout::RadarParams(const readout::RadarParams&)> fromCapture;

@@ -1,5 +1,5 @@
 // tagforge readout sar SCENARIO.json [--grid ...] [--trials N] [--seed S] [--image FILE.csv] [--json]
-// SAR positioning of UHF-RFID tags from a flying reader; see readout/sar.h and docs/readout-sar.md.
+// SAR positioning of UHF-RFID tags from a flying reader; see readout/sar/sar.h and docs/readout-sar.md.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,7 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/log.h"
-#include "readout/sar.h"
+#include "readout/sar/sar.h"
 
 namespace tagforge::cli {
 
@@ -35,7 +35,7 @@ SubAction addSarSubcommand(CLI::App* readout) {
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sar = readout->add_subcommand("sar", "SAR positioning of passive UHF-RFID tags from a flying reader (drone + GNSS)");
-  sar->add_option("SCENARIO", o->scenario, "Scenario JSON (readout/sar.h): trajectory, tags, errors, grid")->required();
+  sar->add_option("SCENARIO", o->scenario, "Scenario JSON (readout/sar/sar.h): trajectory, tags, errors, grid")->required();
   sar->add_option("--grid", o->grid, "Hypothesis box X0:X1:DX,Y0:Y1:DY[,Z0:Z1:DZ] (m; absolute; replaces the scenario's grid)");
   CLI::Option* trials = sar->add_option("--trials", o->trials, "Monte Carlo trials (default: the scenario's, else 1)")->check(CLI::Range(1, 100000));
   CLI::Option* seed = sar->add_option("--seed", o->seed, "Seed of the trajectory draws and errors (default: the scenario's, else 1)");

@@ -21,8 +21,8 @@
 #include "cli/slant_setup.h"
 #include "core/error.h"
 #include "core/log.h"
-#include "readout/capture.h"
-#include "readout/fsk_scenario.h"
+#include "readout/capture/capture.h"
+#include "readout/fsk/fsk_scenario.h"
 
 namespace tagforge::cli {
 
@@ -54,8 +54,8 @@ Action registerSimulate(CLI::App& app) {
   cmd->add_option("--frames", o->frames, "Frames (slant, default 32) or interrogations (fsk, default 1)")->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", o->slant.seed, "Noise seed (the same as readout's --seed)");
   cmd->add_option("--radar", o->slant.radar, "Slant: radar JSON (default: the design's radar or ti-iwr1443)");
-  cmd->add_option("--scene", o->slant.scene, "Slant: scene JSON (readout/scene.h)");
-  cmd->add_option("--processing", o->slant.processing, "Slant: processing JSON for the direct run's decode (readout/slant.h)");
+  cmd->add_option("--scene", o->slant.scene, "Slant: scene JSON (readout/slant/scene.h)");
+  cmd->add_option("--processing", o->slant.processing, "Slant: processing JSON for the direct run's decode (readout/slant/slant.h)");
   cmd->add_option("--cr-map", o->slant.crMap, "Slant: RCS map of the mounted CR unit (default: SBR per look direction)");
   cmd->add_option("--rays-per-lambda", o->slant.raysPerLambda, "Slant: SBR density for the CR unit (default 10)")->check(CLI::Range(1.0, 100.0));
   cmd->add_flag("--direct-sbr", o->slant.directSbr, "Slant: tags from a direct SBR run of the whole tag mesh");

@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "readout/scene.h"
-#include "readout/slant.h"
+#include "readout/slant/scene.h"
+#include "readout/slant/slant.h"
 
 namespace tagforge::cli {
 

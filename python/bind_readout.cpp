@@ -20,9 +20,9 @@
 #include "em/rcs_map.h"
 #include "geometry/spec.h"
 #include "python/convert.h"
-#include "readout/fsk_scenario.h"
-#include "readout/sar.h"
-#include "readout/slant.h"
+#include "readout/fsk/fsk_scenario.h"
+#include "readout/sar/sar.h"
+#include "readout/slant/slant.h"
 
 namespace tagforge::py {
 

@@ -5,24 +5,24 @@ find_package(nanoflann REQUIRED)
 
 add_library(tagforge_readout
   radar.cpp
-  rootmusic.cpp
-  range_fft.cpp
-  dbscan.cpp
-  scene.cpp
-  synth.cpp
-  slant.cpp
-  readability.cpp
-  direct.cpp
-  fsk_radar.cpp
-  fsk_synth.cpp
-  fsk_process.cpp
-  localize.cpp
-  fsk_scenario.cpp
-  sar.cpp
-  capture.cpp
-  capture_ti.cpp
-  capture_tinyrad.cpp
-  capture_neutral.cpp)
+  slant/rootmusic.cpp
+  slant/range_fft.cpp
+  slant/dbscan.cpp
+  slant/scene.cpp
+  slant/synth.cpp
+  slant/slant.cpp
+  slant/readability.cpp
+  slant/direct.cpp
+  fsk/fsk_radar.cpp
+  fsk/fsk_synth.cpp
+  fsk/fsk_process.cpp
+  fsk/localize.cpp
+  fsk/fsk_scenario.cpp
+  sar/sar.cpp
+  capture/capture.cpp
+  capture/capture_ti.cpp
+  capture/capture_tinyrad.cpp
+  capture/capture_neutral.cpp)
 add_library(tagforge::readout ALIAS tagforge_readout)
 target_link_libraries(tagforge_readout PUBLIC tagforge::core tagforge::geometry tagforge::em Eigen3::Eigen
   PRIVATE tagforge::warnings PkgConfig::FFTW3 PkgConfig::MATIO nanoflann::nanoflann OpenMP::OpenMP_CXX)

@@ -10,7 +10,7 @@
 #include "design/rules.h"
 #include "em/rcs_map.h"
 #include "geometry/spec.h"
-#include "readout/readability.h"
+#include "readout/slant/readability.h"
 #include "tagforge/version.h"
 
 namespace tagforge::report {

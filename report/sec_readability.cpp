@@ -1,12 +1,12 @@
 // Readability map (MilliSign Fig. 11): detection rate over the look angle per range with the
-// threshold contour, and SNR against theta per phi, from the CSV of readout/readability.h.
+// threshold contour, and SNR against theta per phi, from the CSV of readout/slant/readability.h.
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
 
 #include "core/error.h"
-#include "readout/readability.h"
+#include "readout/slant/readability.h"
 #include "report/sections.h"
 #include "report/svg_plot.h"
 
@@ -77,7 +77,7 @@ Section readabilitySection(const std::vector<ReadabilityRow>& all, const std::st
                   std::to_string(frames) + " frames per position: " + std::to_string(readable) + " of " +
                   std::to_string(rows.size()) + " positions read with detection rate >= " + fmtNum(rate_threshold, 3) + "."});
   const std::string how = "Slant-range readout (Root-MUSIC + DBSCAN unless the map was made with --engine fft), " +
-                          std::to_string(frames) + " frames per position, per-position seeds derived from the run's seed (readout/readability.h); map " +
+                          std::to_string(frames) + " frames per position, per-position seeds derived from the run's seed (readout/slant/readability.h); map " +
                           source + ".";
   for (double r : rs) {
     std::vector<double> rate(ts.size() * ps.size(), std::nan("")), snr(ts.size() * ps.size(), std::nan(""));

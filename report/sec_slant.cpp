@@ -5,8 +5,8 @@
 #include <cmath>
 #include <map>
 
-#include "readout/range_fft.h"
-#include "readout/synth.h"
+#include "readout/slant/range_fft.h"
+#include "readout/slant/synth.h"
 #include "report/sections.h"
 #include "report/svg_plot.h"
 

@@ -11,10 +11,10 @@
 #include "em/rcs_map.h"
 #include "geometry/generators.h"
 #include "geometry/mesh.h"
-#include "readout/fsk_scenario.h"
+#include "readout/fsk/fsk_scenario.h"
 #include "readout/radar.h"
-#include "readout/sar.h"
-#include "readout/slant.h"
+#include "readout/sar/sar.h"
+#include "readout/slant/slant.h"
 #include "report/document.h"
 
 namespace tagforge::report {
@@ -40,7 +40,7 @@ Section rcsMapSection(const em::RcsMap& map, const std::string& source, const st
 // phi_width over s1) from tradeoff.json.
 Section tradeoffSection(const Json& tradeoff, const std::string& source);
 
-// ---- sec_readability.cpp: the readability map CSV (readout/readability.h): detection rate over
+// ---- sec_readability.cpp: the readability map CSV (readout/slant/readability.h): detection rate over
 // (theta, phi) per range with the threshold contour, SNR vs theta per phi (MilliSign Fig. 11).
 struct ReadabilityRow {
   double range_m = 0, theta_deg = 0, phi_deg = 0;

@@ -7,7 +7,7 @@ use /usr/bin/python3, not a pyenv/venv interpreter without sklearn):
     apt-get install -y --no-install-recommends python3-sklearn
     /usr/bin/python3 scripts/gen_dbscan_cases.py
 
-The C++ tests (tests/readout/dbscan_test.cpp) only read the files written here; they never
+The C++ tests (tests/readout/slant/dbscan_test.cpp) only read the files written here; they never
 call Python.  Every case is one text file <name>.txt:
 
     # comment lines (ignored by the reader)

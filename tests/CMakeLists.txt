@@ -77,16 +77,16 @@ tagforge_add_tests(tagforge_tests_design
 tagforge_add_tests(tagforge_tests_readout
   LIBS tagforge::readout
   SOURCES
-    readout/dbscan_test.cpp
-    readout/rootmusic_test.cpp
-    readout/range_fft_test.cpp
-    readout/synth_test.cpp
-    readout/slant_test.cpp
-    readout/fsk_synth_test.cpp
-    readout/fsk_process_test.cpp
-    readout/localize_test.cpp
-    readout/fsk_scenario_test.cpp
-    readout/sar_test.cpp)
+    readout/slant/dbscan_test.cpp
+    readout/slant/rootmusic_test.cpp
+    readout/slant/range_fft_test.cpp
+    readout/slant/synth_test.cpp
+    readout/slant/slant_test.cpp
+    readout/fsk/fsk_synth_test.cpp
+    readout/fsk/fsk_process_test.cpp
+    readout/fsk/localize_test.cpp
+    readout/fsk/fsk_scenario_test.cpp
+    readout/sar/sar_test.cpp)
 
 # ---- [report] tests (report/) ----
 tagforge_add_tests(tagforge_tests_report
@@ -111,7 +111,7 @@ endif()
 tagforge_add_tests(tagforge_tests_capture
   LIBS tagforge::readout
   SOURCES
-    readout/capture_test.cpp)
+    readout/capture/capture_test.cpp)
 
 tagforge_add_tests(tagforge_tests_capture_cli
   LIBS tagforge::core

@@ -1,4 +1,4 @@
-// Rule readout: the slant-range readout (readout/slant.h, Root-MUSIC + DBSCAN) decodes the tag at
+// Rule readout: the slant-range readout (readout/slant/slant.h, Root-MUSIC + DBSCAN) decodes the tag at
 // the maximum range from every look angle of the required read region:
 //   grid: theta_min..theta_max x phi_min..phi_max in steps of at most readout_step (5 deg, ends
 //   included), r = max_range, K = readout_frames frames each (readability map seeds from 1), the
@@ -12,7 +12,7 @@
 #include <set>
 
 #include "design/rules.h"
-#include "readout/readability.h"
+#include "readout/slant/readability.h"
 
 namespace tagforge::design {
 

@@ -1,6 +1,6 @@
 // [hardening] Fuzz target: the HD-FMCW (fsk) scenario JSON (readout::parseFskScenario).
 #include "fuzz_common.h"
-#include "readout/fsk_scenario.h"
+#include "readout/fsk/fsk_scenario.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace tagforge;

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "fuzz_common.h"
-#include "readout/sar.h"
+#include "readout/sar/sar.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace tagforge;

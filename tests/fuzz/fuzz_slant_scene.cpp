@@ -1,7 +1,7 @@
 // [hardening] Fuzz target: the slant-range scene JSON (readout::parseScene: tags with inline
 // specs, transforms, clutter points and plates, ground, weather).
 #include "fuzz_common.h"
-#include "readout/scene.h"
+#include "readout/slant/scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace tagforge;

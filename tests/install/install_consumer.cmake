@@ -22,7 +22,7 @@ run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix}
 
 # The layout consumers rely on.
 foreach(f bin/tagforge include/core/error.h include/geometry/mesh.h include/em/sweep.h include/em/rcs_map.h
-          include/readout/slant.h include/design/design.h include/tagforge/version.h)
+          include/readout/slant/slant.h include/design/design.h include/tagforge/version.h)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "not installed: ${prefix}/${f}")
   endif()

@@ -9,7 +9,7 @@
 #include "design/rules.h"
 #include "geometry/generators.h"
 #include "geometry/spec.h"
-#include "readout/readability.h"
+#include "readout/slant/readability.h"
 #include "report/report.h"
 #include "report/svg_plot.h"
 
