@@ -9,6 +9,8 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "core/output_path.h"
+#include "core/progress.h"
 #include "cli/json_out.h"
 #include "core/atomic_file.h"
 #include "core/log.h"
@@ -29,12 +31,9 @@ Action registerCheck(CLI::App& app) {
   cmd->add_option("--junit", o->junit, "Write JUnit XML (one testcase per rule) to this file");
   cmd->add_flag("--json", o->json, "Print {\"pass\", \"rules\": [...]} as one JSON object on stdout");
   return [o]() {
-    if (!o->junit.empty()) {
-      // Refuse an unwritable destination before any work (bad input: exit 2).
-      const std::filesystem::path dir = std::filesystem::path(o->junit).parent_path();
-      if (!dir.empty() && !std::filesystem::is_directory(dir))
-        throw InputError(o->junit, "", "the folder for the JUnit file does not exist");
-    }
+    // Refuse a bad destination before any work (bad input: exit 2).
+    if (!o->junit.empty()) checkOutputFile(o->junit, "JUnit file", {o->design, o->requirements});
+    const Heartbeat heartbeat("check " + o->design);
     design::CheckInput in = design::loadDesignForCheck(o->design);
     if (!o->requirements.empty()) in.requirements = design::loadRequirements(o->requirements);
     const std::vector<design::RuleResult> rules = design::checkDesign(in);

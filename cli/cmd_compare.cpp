@@ -10,6 +10,8 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "core/output_path.h"
+#include "core/progress.h"
 #include "cli/json_out.h"
 #include "core/error.h"
 #include "core/log.h"
@@ -99,6 +101,8 @@ Action registerCompare(CLI::App& app) {
     co.range_db = o->rangeDb;
     co.rays_per_lambda = o->raysPerLambda;
     co.max_bounces = o->maxBounces;
+    if (!o->outDir.empty()) checkOutputFolder(o->outDir, "output folder");
+    const Heartbeat heartbeat("compare");
     CompareResult r = runCompare(co);
     if (!o->outDir.empty()) {
       namespace fs = std::filesystem;

@@ -8,6 +8,8 @@
 #include <variant>
 
 #include "cli/commands.h"
+#include "core/output_path.h"
+#include "core/progress.h"
 #include "cli/json_out.h"
 #include "core/atomic_file.h"
 #include "core/log.h"
@@ -38,9 +40,9 @@ Action registerDesign(CLI::App& app) {
   cmd->add_flag("--no-report", o->noReport, "Do not write OUTDIR/report.html");
   return [o]() {
     namespace fs = std::filesystem;
-    if (fs::exists(o->outdir) && !fs::is_directory(o->outdir))
-      throw InputError(o->outdir, "", "exists and is not a folder");
+    checkOutputFolder(o->outdir, "design folder", {o->requirements});
     const design::Requirements req = design::loadRequirements(o->requirements);
+    const Heartbeat heartbeat("design " + o->requirements);
     const design::Design d = design::designTag(req);
     const Json dj = design::designJson(d);
     design::writeDesignFolder(d, o->outdir);

@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "cli/commands.h"
+#include "core/output_path.h"
 #include "cli/json_out.h"
 #include "core/atomic_file.h"
 #include "core/log.h"
@@ -39,8 +40,7 @@ Action registerFab(CLI::App& app) {
   cmd->add_flag("--json", o->json, "Print the summary as one JSON object on stdout");
   return [o]() {
     namespace fs = std::filesystem;
-    if (fs::exists(o->outdir) && !fs::is_directory(o->outdir))
-      throw InputError(o->outdir, "", "exists and is not a folder");
+    checkOutputFolder(o->outdir, "fabrication folder", {o->spec});
     const Spec spec = loadSpec(o->spec);
     const std::string stem = o->name.empty() ? fs::path(o->spec).stem().string() : o->name;
     if (stem.empty() || stem.find('/') != std::string::npos)

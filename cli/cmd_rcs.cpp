@@ -7,12 +7,16 @@
 // the ranks and rank 0 writes the same files a single process writes (docs/scale.md).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <variant>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 
 #include "cli/commands.h"
+#include "core/output_path.h"
+#include "core/progress.h"
 #include "cli/input.h"
 #include "cli/json_out.h"
 #include "core/checkpoint.h"
@@ -35,6 +39,19 @@ std::vector<double> listFlag(const std::string& flag, const std::string& value, 
   } catch (const std::invalid_argument& e) {
     throw InputError(flag, "", e.what());
   }
+}
+
+// A map axis (--freq, --theta, --phi) in any order (em::orderAxis): the map is computed and
+// written in ascending order when the list given is not monotonic, and a note says so.
+std::vector<double> axisFlag(const std::string& flag, const std::string& value, Quantity q) {
+  std::vector<double> v = listFlag(flag, value, q);
+  for (size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) throw InputError(flag, "", "element " + std::to_string(i) + " is not finite");
+  OrderedAxis a = orderAxis(std::move(v));
+  if (a.reordered)
+    log::info(flag + ": the values given are not in order; the map is computed and written in ascending order" +
+              (a.dropped ? " (" + std::to_string(a.dropped) + " repeated value(s) dropped)" : ""));
+  return std::move(a.values);
 }
 }  // namespace
 
@@ -84,19 +101,24 @@ Action registerRcs(CLI::App& app) {
       ->check(CLI::Range(1.0, 1e10));
   cmd->add_option("--max-directions", o->maxDirections, "Refuse sweeps with more theta x phi directions (default 1e6)")
       ->check(CLI::Range(1.0, 1e12));
-  CLI::Option* unitsOpt = cmd->add_option("--units", o->units, "Length unit of an input mesh file: mm, cm, m, in (default m)");
+  CLI::Option* unitsOpt = cmd->add_option("--in-units,--units", o->units, "Length unit of an input mesh file: mm, cm, m, in (default m)");
   cmd->add_option("--checkpoint-chunk", o->checkpointChunk,
                   "Directions per checkpoint chunk (default 0: automatic, about 2 s of work)");
   cmd->add_flag("--json", o->json, "Print the samples and a summary as one JSON object on stdout");
   return [o, unitsOpt, stateOpt]() {
     const mpi::Session mpiSession;  // `mpirun -np N tagforge rcs ...` splits the directions
-    const auto freqs = listFlag("--freq", o->freq, Quantity::Frequency);
-    for (double f : freqs)
+    const auto freqs = axisFlag("--freq", o->freq, Quantity::Frequency);
+    for (double f : freqs) {
       if (!(f > 0)) throw InputError("--freq", "", "frequencies must be > 0");
+      // A bare number is Hz (CONVENTIONS.md): `--freq 79` meant 79 GHz, not 79 Hz.
+      if (f < 1e6)
+        throw InputError("--freq", "", formatQuantity(f, Quantity::Frequency) +
+                                           " is below 1 MHz: a bare number is Hz; give the unit, e.g. --freq 79GHz");
+    }
     SweepSpec spec;
     spec.freqs_hz = freqs;
-    spec.theta = listFlag("--theta", o->theta, Quantity::Angle);
-    spec.phi = listFlag("--phi", o->phi, Quantity::Angle);
+    spec.theta = axisFlag("--theta", o->theta, Quantity::Angle);
+    spec.phi = axisFlag("--phi", o->phi, Quantity::Angle);
     for (double t : spec.theta)
       if (t < 0 || t > kPi + 1e-12) throw InputError("--theta", "", "theta must lie in [0, 180] deg");
     checkDirectionCount(spec.theta.size(), spec.phi.size(), o->maxDirections);
@@ -121,19 +143,10 @@ Action registerRcs(CLI::App& app) {
     }
     if (o->output.size() < 5 || o->output.substr(o->output.size() - 4) != ".csv")
       throw InputError(o->output, "", "the map must be written to a .csv file");
-    {
-      namespace fs = std::filesystem;
-      std::error_code ec;
-      for (const std::string& out : {o->output, sidecarPath(o->output)})
-        if (fs::exists(out) && fs::equivalent(out, o->input, ec))
-          throw InputError(o->output, "", "the map (or its sidecar " + sidecarPath(o->output) + ") would overwrite the input " + o->input);
-    }
-    {
-      const std::filesystem::path dir = std::filesystem::path(o->output).parent_path();
-      if (!dir.empty() && !std::filesystem::is_directory(dir))
-        throw InputError(o->output, "", "the folder for the map does not exist");
-    }
-    const double scale = unitsFlag("--units", defaultUnitsFor(o->input, o->units, unitsOpt->count() > 0));
+    checkOutputFile(o->output, "map", {o->input});
+    checkOutputFile(sidecarPath(o->output), "map sidecar", {o->input});
+    const std::string inUnits = defaultUnitsFor(o->input, o->units, unitsOpt->count() > 0);
+    const double scale = unitsFlag("--units", inUnits);
     Input in = loadInput(o->input, scale);
     const double fmax = *std::max_element(freqs.begin(), freqs.end());
     warnIfImplausiblyLarge(o->input, in.surface, fmax, o->raysPerLambda);
@@ -155,18 +168,19 @@ Action registerRcs(CLI::App& app) {
     if (solvers.modulated && o->noStructural)
       log::info("rcs: --no-structural has no effect with --modulator-state modulated (the structural mode cancels in s0 - s1)");
     const Solver& solver = *solvers.solver;
-    const bool tty = ::isatty(2) && log::level() <= log::Level::Info;
-    auto progress = [tty](size_t done, size_t total) {
-      if (!tty) return;
-      const int width = 40, filled = static_cast<int>(width * done / std::max<size_t>(total, 1));
-      std::fprintf(stderr, "\r  [%s%s] %zu/%zu directions", std::string(filled, '#').c_str(),
-                   std::string(width - filled, ' ').c_str(), done, total);
-      if (done == total) std::fprintf(stderr, "\n");
-    };
+    if (method == "po" && in.spec &&
+        (std::holds_alternative<geometry::DihedralParams>(in.spec->shape) ||
+         std::holds_alternative<geometry::TrihedralParams>(in.spec->shape) ||
+         std::holds_alternative<geometry::CrArrayParams>(in.spec->shape)))
+      log::warn("rcs: --method po is single bounce: a corner reflector's double / triple-bounce return is missing "
+                "(expect tens of dB below SBR at its peak); use --method sbr (the default for this spec)");
+    ProgressReporter reporter("rcs", "directions");
+    auto progress = [&reporter](size_t done, size_t total) { reporter(done, total); };
     RcsMapMeta m;
     m.tool_version = kVersion;
     m.input = o->input;
     m.input_sha256 = sha256FileHex(o->input);
+    if (!in.spec) m.input_units = inUnits;  // a mesh file's unit (a spec carries its own units)
     const bool rays = solvers.rays;
     m.rays_per_lambda = rays ? o->raysPerLambda : 0.0;
     m.max_bounces = rays ? o->maxBounces : 1;

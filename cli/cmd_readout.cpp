@@ -20,6 +20,8 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "core/output_path.h"
+#include "core/progress.h"
 #include "cli/json_out.h"
 #include "core/atomic_file.h"
 #include "core/checkpoint.h"
@@ -320,11 +322,8 @@ Action registerReadout(CLI::App& app) {
       throw InputError("", "", "give either --at R,THETA,PHI or the map grid --range, --theta, --phi with -o");
     if (mapMode && (o->ranges.empty() || o->thetas.empty() || o->phis.empty() || o->output.empty()))
       throw InputError("", "", "the readability map needs --range, --theta, --phi and -o FILE.csv");
-    if (mapMode) {
-      const std::filesystem::path dir = std::filesystem::path(o->output).parent_path();
-      if (!dir.empty() && !std::filesystem::is_directory(dir))
-        throw InputError(o->output, "", "the folder for the map does not exist");
-    }
+    if (mapMode) checkOutputFile(o->output, "map", {o->input, o->scene, o->radar, o->processing, o->crMap});
+    if (!o->cloud.empty()) checkOutputFile(o->cloud, "point cloud", {o->input, o->scene, o->radar, o->processing, o->crMap});
     SlantArgs sa;
     sa.input = o->input;
     sa.at = o->at;
@@ -427,14 +426,8 @@ Action registerReadout(CLI::App& app) {
     // (OUT.ckpt, core/checkpoint.h), split across MPI ranks under mpirun/srun; rank 0 writes the
     // file, which equals the single-process, uninterrupted one byte for byte (docs/scale.md).
     const mpi::Session mpiSession;
-    const bool tty = ::isatty(2) && log::level() <= log::Level::Info && mpi::isRoot();
-    auto progress = [tty](size_t done, size_t total) {
-      if (!tty) return;
-      const int width = 40, filled = static_cast<int>(width * done / std::max<size_t>(total, 1));
-      std::fprintf(stderr, "\r  [%s%s] %zu/%zu look positions", std::string(size_t(filled), '#').c_str(),
-                   std::string(size_t(width - filled), ' ').c_str(), done, total);
-      if (done == total) std::fprintf(stderr, "\n");
-    };
+    ProgressReporter reporter("readout slant map", "look positions");
+    auto progress = [&reporter](size_t done, size_t total) { reporter(done, total); };
     const size_t total = grid.ranges_m.size() * grid.thetas.size() * grid.phis.size();
     // What the map depends on: every option and the bytes of every input file.
     auto fileHash = [](const std::string& path) { return path.empty() ? std::string() : sha256FileHex(path); };

@@ -8,6 +8,8 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "core/output_path.h"
+#include "core/progress.h"
 #include "cli/json_out.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -43,9 +45,7 @@ Action registerReport(CLI::App& app) {
   cmd->add_flag("--json", o->json, "Print {output, sections, figures, bytes} as one JSON object on stdout");
   return [o, seed, trials, cutPhi, cutTheta]() {
     namespace fs = std::filesystem;
-    const fs::path dir = fs::path(o->output).parent_path();
-    if (!dir.empty() && !fs::is_directory(dir)) throw InputError(o->output, "", "the folder for the report does not exist");
-    if (fs::is_directory(o->output)) throw InputError(o->output, "", "is a folder; give the HTML file to write");
+    checkOutputFile(o->output, "report", o->inputs);
     report::ReportOptions opt;
     if (seed->count()) opt.seed = o->seed;
     if (trials->count()) opt.trials = o->trials;
@@ -76,6 +76,7 @@ Action registerReport(CLI::App& app) {
       if (at[1] < 0 || at[1] > M_PI) throw InputError("--slant-at", "", "THETA must be in [0, 180] deg");
       opt.slant_at = at;
     }
+    const Heartbeat heartbeat("report");
     const report::Document doc = report::buildReport(o->inputs, opt);
     const std::string html = report::renderHtml(doc);
     writeFileAtomic(o->output, html);

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "core/output_path.h"
 #include "cli/json_out.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -44,11 +45,7 @@ SubAction addSarSubcommand(CLI::App* readout) {
   return {sar, [o, trials, seed]() {
             readout::SarScenario s = readout::loadSarScenario(o->scenario);
             if (!o->grid.empty()) s.grid = readout::parseSarGridOption(o->grid);
-            if (!o->image.empty()) {
-              const std::filesystem::path dir = std::filesystem::path(o->image).parent_path();
-              if (!dir.empty() && !std::filesystem::is_directory(dir))
-                throw InputError(o->image, "", "the folder for the image does not exist");
-            }
+            if (!o->image.empty()) checkOutputFile(o->image, "image", {o->scenario});
             const int nTrials = trials->count() ? o->trials : s.trials;
             const uint64_t sd = seed->count() ? o->seed : s.seed;
             const readout::SarRunResult r = readout::runSarScenario(s, nTrials, sd, !o->image.empty());

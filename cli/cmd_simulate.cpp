@@ -17,6 +17,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "core/output_path.h"
 #include "cli/json_out.h"
 #include "cli/slant_setup.h"
 #include "core/error.h"
@@ -26,16 +27,7 @@
 
 namespace tagforge::cli {
 
-namespace {
-
 namespace fs = std::filesystem;
-
-void checkFolder(const std::string& path, const std::string& what) {
-  const fs::path dir = fs::path(path).parent_path();
-  if (!dir.empty() && !fs::is_directory(dir)) throw InputError(path, "", "the folder for the " + what + " does not exist");
-}
-
-}  // namespace
 
 Action registerSimulate(CLI::App& app) {
   struct Opts {
@@ -83,8 +75,8 @@ Action registerSimulate(CLI::App& app) {
                                                          : std::string();
     if (!configOut.empty() && fs::absolute(configOut) == fs::absolute(o->output))
       throw InputError("--radar-config-out", "", "must differ from the capture file");
-    checkFolder(o->output, "capture");
-    if (!configOut.empty()) checkFolder(configOut, "configuration");
+    checkOutputFile(o->output, "capture", {o->slant.input, o->slant.scene, o->slant.radar, o->slant.processing, o->slant.crMap});
+    if (!configOut.empty()) checkOutputFile(configOut, "configuration", {o->slant.input, o->slant.scene, o->slant.radar});
 
     const Json in = loadJsonFile(o->slant.input);
     const bool slant = in.is_object() && (in.contains("type") || (in.contains("spec") && in.contains("requirements")));

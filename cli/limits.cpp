@@ -55,4 +55,21 @@ bool warnIfImplausiblyLarge(const std::string& file, const geometry::Mesh& mesh,
   return true;
 }
 
+bool warnIfImplausibleTagSize(const std::string& file, const geometry::Mesh& mesh, const std::string& unitName,
+                              const std::string& unitFlag) {
+  if (mesh.empty()) return false;
+  const double size = mesh.bbox().diagonal().norm();
+  if (size > 10.0) {
+    log::warn(file + ": read in " + unitName + ", the mesh is " + sci(size) +
+              " m across: implausibly large for a tag. Was the file written in millimetres? Then pass " + unitFlag + " mm");
+    return true;
+  }
+  if (size < 0.5e-3) {
+    log::warn(file + ": read in " + unitName + ", the mesh is " + sci(size) +
+              " m across: implausibly small for a tag. Was the file written in metres? Then pass " + unitFlag + " m");
+    return true;
+  }
+  return false;
+}
+
 }  // namespace tagforge::cli

@@ -30,5 +30,10 @@ void checkPoFacetCount(const geometry::Mesh& mesh, double facetSize, double maxF
 // millimetres read as metres. Returns true when it warned.
 bool warnIfImplausiblyLarge(const std::string& file, const geometry::Mesh& mesh, double maxFreq_hz,
                             double raysPerLambda);
+// Warns (stderr) when an input mesh file's size is implausible for a tag whatever the frequency:
+// over 10 m across (a millimetre file read as metres) or under 0.5 mm (a metre file read as
+// millimetres); says which flag sets the input unit. Returns true when it warned.
+bool warnIfImplausibleTagSize(const std::string& file, const geometry::Mesh& mesh, const std::string& unitName,
+                              const std::string& unitFlag);
 
 }  // namespace tagforge::cli

@@ -7,7 +7,9 @@ add_library(tagforge_core
   log.cpp
   mpi.cpp
   checkpoint.cpp
-  xml.cpp)
+  xml.cpp
+  output_path.cpp
+  progress.cpp)
 add_library(tagforge::core ALIAS tagforge_core)
 target_include_directories(tagforge_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)

@@ -1,6 +1,8 @@
 #include "core/json_reader.h"
 
 #include <cmath>
+#include <set>
+#include <vector>
 #include <fstream>
 #include <sstream>
 
@@ -42,8 +44,48 @@ Json loadJsonFile(const std::string& path) {
   const std::string text = ss.str();
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(path, "", "file is empty; expected a JSON object");
+  // Duplicate keys are refused like unknown keys (nlohmann keeps the last one silently), with
+  // the JSON pointer of the second occurrence.
+  struct Frame {
+    bool object = false;
+    std::set<std::string> keys;
+    std::string key;
+    long index = -1;
+  };
+  std::vector<Frame> stack;
+  auto where = [&stack](const std::string& last) {
+    std::string ptr;
+    for (size_t i = 0; i + 1 < stack.size(); ++i)
+      ptr = stack[i].object ? jsonPointerChild(ptr, stack[i].key) : jsonPointerChild(ptr, static_cast<size_t>(stack[i].index));
+    return jsonPointerChild(ptr, last);
+  };
+  const Json::parser_callback_t noDuplicates = [&](int, Json::parse_event_t ev, Json& parsed) {
+    using E = Json::parse_event_t;
+    switch (ev) {
+      case E::object_start:
+      case E::array_start:
+        if (!stack.empty() && !stack.back().object) ++stack.back().index;
+        stack.push_back(Frame{ev == E::object_start, {}, {}, -1});
+        break;
+      case E::object_end:
+      case E::array_end:
+        if (!stack.empty()) stack.pop_back();
+        break;
+      case E::key: {
+        const std::string k = parsed.get<std::string>();
+        if (!stack.back().keys.insert(k).second)
+          throw InputError(path, where(k), "duplicate key '" + k + "' (each key may appear once in an object)");
+        stack.back().key = k;
+        break;
+      }
+      case E::value:
+        if (!stack.empty() && !stack.back().object) ++stack.back().index;
+        break;
+    }
+    return true;
+  };
   try {
-    return Json::parse(text);
+    return Json::parse(text, noDuplicates);
   } catch (const Json::parse_error& e) {
     throw InputError(path, "", std::string("invalid JSON at byte ") + std::to_string(e.byte) +
                                    ": " + e.what());

@@ -1,5 +1,7 @@
 #include "core/log.h"
 
+#include <pthread.h>
+
 #include <atomic>
 #include <cstdio>
 #include <mutex>
@@ -8,6 +10,10 @@ namespace tagforge::log {
 namespace {
 std::atomic<Level> g_level{Level::Info};
 std::mutex g_mutex;
+// The mesh-import child is forked (geometry/mesh_io.cpp) while other threads (a progress
+// heartbeat, OpenMP workers) may be logging: hold the lock across fork() so the child never
+// inherits it locked.
+const int g_atfork = ::pthread_atfork([] { g_mutex.lock(); }, [] { g_mutex.unlock(); }, [] { g_mutex.unlock(); });
 }  // namespace
 void setLevel(Level l) { g_level = l; }
 Level level() { return g_level; }

@@ -31,6 +31,7 @@ struct RuleResult {
   double limit = 0.0;
   std::string unit;
   std::string message;  // names the value and the limit
+  double time_s = 0.0;  // wall time of the rule (checkDesign; shared EM work counted once, in operating-range)
 };
 
 // The numbers of the design's "evidence" block the rules report (all optional in the file).

@@ -162,6 +162,7 @@ nlohmann::ordered_json sidecarJson(const RcsMapMeta& m, size_t samples, const st
   j["tool_version"] = m.tool_version.empty() ? std::string(kVersion) : m.tool_version;
   j["input"] = m.input;
   j["input_sha256"] = m.input_sha256;
+  if (!m.input_units.empty()) j["input_units"] = m.input_units;
   j["method"] = m.method;
   j["rays_per_lambda"] = m.rays_per_lambda;
   j["max_bounces"] = m.max_bounces;
@@ -232,6 +233,7 @@ void parseSidecar(const Json& j, const std::string& jsonPath, RcsMapMeta& m, std
   m.input_sha256 = r.string("input_sha256");
   if (!m.input_sha256.empty() && !isSha256Hex(m.input_sha256))
     r.fail("input_sha256", "expected 64 lowercase hex digits (or \"\"), got '" + m.input_sha256 + "'");
+  m.input_units = r.string("input_units", "");
   m.method = r.string("method");
   m.rays_per_lambda = numberField(r, "rays_per_lambda", true);
   m.max_bounces = static_cast<int>(r.integer("max_bounces", Bounds::closed(0, std::numeric_limits<int>::max())));
@@ -725,6 +727,24 @@ RcsMap readRcsMap(const std::string& csvPath) {
                            "is accepted once /csv_sha256 is removed from the sidecar)");
   }
   return map;
+}
+
+OrderedAxis orderAxis(std::vector<double> v) {
+  OrderedAxis out;
+  bool asc = true, desc = true;
+  for (size_t i = 1; i < v.size(); ++i) {
+    asc = asc && v[i] > v[i - 1];
+    desc = desc && v[i] < v[i - 1];
+  }
+  if (!asc && !desc) {
+    const size_t given = v.size();
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    out.reordered = true;
+    out.dropped = given - v.size();
+  }
+  out.values = std::move(v);
+  return out;
 }
 
 }  // namespace tagforge::em

@@ -19,6 +19,7 @@ struct RcsMapMeta {
   std::string tool_version;
   std::string input;          // spec or mesh path as given
   std::string input_sha256;   // hex of the input file's bytes
+  std::string input_units;    // length unit an input mesh file was read in ("mm", "m", ...); "" for a spec
   std::string method;         // "sbr", "po", "vaa", ...
   double rays_per_lambda = 0; // at the highest frequency (0 when not ray-based)
   int max_bounces = 0;
@@ -64,5 +65,16 @@ void writeRcsMapStreamed(const RcsMapMeta& meta, const RcsSampleSource& source, 
 RcsMap readRcsMap(const std::string& csvPath);
 // The sidecar path for a CSV path (NAME.csv -> NAME.json).
 std::string sidecarPath(const std::string& csvPath);
+
+// A requested map axis (frequencies or angles) in any order: a strictly monotonic list is kept
+// as given (a decreasing 90:0:-2 included); any other order is sorted ascending and repeated
+// values are dropped, because a map's axes are monotonic. The caller says so to the user when
+// `reordered`. Values must be finite (checked by the caller, which knows the field's name).
+struct OrderedAxis {
+  std::vector<double> values;
+  bool reordered = false;
+  size_t dropped = 0;  // repeated values removed
+};
+OrderedAxis orderAxis(std::vector<double> v);
 
 }  // namespace tagforge::em

@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/output_path.h"
 #include "design/design.h"
 #include "design/output.h"
 #include "design/rules.h"
@@ -24,8 +25,7 @@ pyb::dict runDesign(const pyb::object& reqObj, const pyb::object& outdirObj, boo
   std::string outdir;
   if (!outdirObj.is_none()) {
     outdir = pathString(outdirObj);
-    if (std::filesystem::exists(outdir) && !std::filesystem::is_directory(outdir))
-      throw InputError(outdir, "", "exists and is not a folder");
+    checkOutputFolder(outdir, "design folder");
   }
   design::Design d;
   {

@@ -21,6 +21,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "core/output_path.h"
 #include "em/rcs_map.h"
 #include "em/rcs_solver.h"
 #include "em/sweep.h"
@@ -116,6 +117,10 @@ RcsMap runRcs(const pyb::object& input, const pyb::object& freqObj, const pyb::o
     if (!(f > 0)) throw InputError("freq_hz", "", "frequencies must be > 0");
   spec.theta = valueList(thetaObj, Quantity::Angle, deg, "theta_deg");
   spec.phi = valueList(phiObj, Quantity::Angle, deg, "phi_deg");
+  // Axes in any order, as the CLI takes them (em::orderAxis: the map is in ascending order then).
+  spec.freqs_hz = orderAxis(std::move(spec.freqs_hz)).values;
+  spec.theta = orderAxis(std::move(spec.theta)).values;
+  spec.phi = orderAxis(std::move(spec.phi)).values;
   for (double t : spec.theta)
     if (t < 0 || t > kPi + 1e-12) throw InputError("theta_deg", "", "theta must lie in [0, 180] deg");
   spec.pols = polList(polsObj);
@@ -146,11 +151,8 @@ RcsMap runRcs(const pyb::object& input, const pyb::object& freqObj, const pyb::o
   }
   const GeometryInput in = geometryInput(input, unitsObj.is_none() ? "m" : unitsObj.cast<std::string>(), !unitsObj.is_none());
   if (!outPath.empty()) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    for (const std::string& out : {outPath, sidecarPath(outPath)})
-      if (fs::exists(out) && fs::exists(in.input) && fs::equivalent(out, in.input, ec))
-        throw InputError(outPath, "", "the map (or its sidecar " + sidecarPath(outPath) + ") would overwrite the input " + in.input);
+    checkOutputFile(outPath, "map", {in.input});
+    checkOutputFile(sidecarPath(outPath), "map sidecar", {in.input});
   }
   if (in.surface.empty()) throw InputError(in.input, "", "the geometry has no faces");
   const double fmax = *std::max_element(spec.freqs_hz.begin(), spec.freqs_hz.end());
@@ -177,6 +179,7 @@ RcsMap runRcs(const pyb::object& input, const pyb::object& freqObj, const pyb::o
   m.tool_version = kVersion;
   m.input = in.input;
   m.input_sha256 = in.input_sha256;
+  m.input_units = in.input_units;
   const bool rays = solvers.rays;
   m.rays_per_lambda = rays ? raysPerLambda : 0.0;
   m.max_bounces = rays ? maxBounces : 1;

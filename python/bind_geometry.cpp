@@ -132,6 +132,7 @@ GeometryInput geometryInput(const pyb::handle& obj, const std::string& units, bo
       std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
       if (!unitsGiven && ext == ".3mf") unit = "mm";
       g.surface = geometry::readMesh(path, unitScale("units", unit));
+      g.input_units = unit;
     }
     g.input_sha256 = sha256FileHex(path);
     return g;

@@ -1,5 +1,7 @@
 #include "python/convert.h"
 
+#include <cmath>
+
 #include "core/error.h"
 
 namespace tagforge::py {
@@ -73,6 +75,10 @@ std::vector<double> valueList(const pyb::handle& obj, Quantity q, double numberS
     } catch (const pyb::error_already_set&) {
       throw InputError(name, "", "expected numbers, got " + pyb::repr(v).cast<std::string>());
     }
+    // NaN or inf is refused here as the CLI refuses it (not -300 dBsm, not an internal error).
+    if (!std::isfinite(x))
+      throw InputError(name, "/" + std::to_string(out.size()), "element " + std::to_string(out.size()) + " is not finite (" +
+                                                                   pyb::repr(v).cast<std::string>() + ")");
     out.push_back(x * numberScale);
   };
   if (pyb::isinstance<pyb::float_>(obj) || pyb::isinstance<pyb::int_>(obj) || !pyb::hasattr(obj, "__iter__")) {

@@ -12,6 +12,7 @@ namespace tagforge::py {
 struct GeometryInput {
   std::string input;         // as the sidecar records it
   std::string input_sha256;
+  std::string input_units;   // the unit a mesh file was read in; "" for a spec or arrays
   std::optional<geometry::Spec> spec;
   geometry::Mesh surface;
 };

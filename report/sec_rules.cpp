@@ -64,6 +64,22 @@ std::vector<RuleRow> parseJunitRules(const std::string& xml, const std::string& 
         r.pass = false;
         r.message = attr(xml, f, xml.find('>', f), "message");
       }
+      // value / limit / unit properties and the system-out message (tagforge check since [ux]).
+      std::string value, limit, unit;
+      for (size_t p = xml.find("<property ", end); p != std::string::npos && p < close; p = xml.find("<property ", p + 1)) {
+        const size_t pe = xml.find('>', p);
+        const std::string name = attr(xml, p, pe, "name"), v = attr(xml, p, pe, "value");
+        if (name == "value") value = v;
+        else if (name == "limit") limit = v;
+        else if (name == "unit") unit = v;
+      }
+      if (!value.empty()) r.value = value + (unit.empty() ? "" : " " + unit);
+      if (!limit.empty()) r.limit = limit + (unit.empty() ? "" : " " + unit);
+      const size_t so = xml.find("<system-out>", end);
+      if (r.message.empty() && so != std::string::npos && so < close) {
+        const size_t b = so + 12, e = xml.find("</system-out>", b);
+        if (e != std::string::npos && e <= close) r.message = unescape(xml.substr(b, e - b));
+      }
       pos = close;
     } else {
       pos = end;

@@ -9,7 +9,7 @@ bash scripts/build.sh
 mkdir -p out
 tf=build/bin/tagforge
 $tf mesh examples/millisign_8bit.json -o out/millisign_8bit.stl
-$tf mesh examples/millisign_8bit.json --solid --units mm -o out/millisign_8bit_solid_mm.stl
+$tf mesh examples/millisign_8bit.json --solid --out-units mm -o out/millisign_8bit_solid_mm.stl
 $tf mesh examples/millisign_8bit.json -o out/millisign_8bit.glb
 $tf info examples/millisign_8bit.json --solid
 # Design from requirements (MilliSign Sec. 5): parameters with reasons, meshes, maps, trade-offs.

@@ -41,7 +41,8 @@ tagforge_add_tests(tagforge_tests_geometry
 tagforge_add_tests(tagforge_tests_cli
   LIBS tagforge::core
   SOURCES
-    cli/cli_test.cpp)
+    cli/cli_test.cpp
+    cli/ux_test.cpp)
 target_compile_definitions(tagforge_tests_cli PRIVATE TAGFORGE_CLI="$<TARGET_FILE:tagforge>")
 add_dependencies(tagforge_tests_cli tagforge)
 

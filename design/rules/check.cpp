@@ -2,6 +2,7 @@
 // need from a design.json: "spec" (cr_array_tag), "requirements" (requirementsJson format:
 // SI numbers with the unit in the key, angles in degrees, dB where the key says _db/_dbi/_dbm)
 // and "evidence" (array_size numbers, optional). Other keys of the file are not read.
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -155,19 +156,27 @@ CheckInput loadDesignForCheck(const std::string& path) { return parseDesignForCh
 
 std::vector<RuleResult> checkDesign(const CheckInput& in) {
   std::vector<RuleResult> out;
-  out.push_back(ruleCrSize(in));
-  out.push_back(rulePitch(in));
-  out.push_back(ruleOverlap(in));
+  // Each rule's wall time goes to JUnit; the CR RCS both EM rules use is timed with the first.
+  auto clock = std::chrono::steady_clock::now();
+  auto timed = [&out, &clock](RuleResult r) {
+    const auto now = std::chrono::steady_clock::now();
+    r.time_s = std::chrono::duration<double>(now - clock).count();
+    clock = now;
+    out.push_back(std::move(r));
+  };
+  timed(ruleCrSize(in));
+  timed(rulePitch(in));
+  timed(ruleOverlap(in));
   if (in.options.run_em) {
     const CrRcs rcs = computeCrRcs(in);
-    out.push_back(ruleOperatingRange(in, rcs));
-    out.push_back(ruleLinkBudget(in, rcs));
+    timed(ruleOperatingRange(in, rcs));
+    timed(ruleLinkBudget(in, rcs));
   }
-  if (in.options.run_readout) out.push_back(ruleReadout(in));
-  out.push_back(ruleFraming(in));
-  out.push_back(ruleFootprint(in));
-  out.push_back(ruleHeight(in));
-  if (in.options.run_solid) out.push_back(ruleSolid(in));
+  if (in.options.run_readout) timed(ruleReadout(in));
+  timed(ruleFraming(in));
+  timed(ruleFootprint(in));
+  timed(ruleHeight(in));
+  if (in.options.run_solid) timed(ruleSolid(in));
   return out;
 }
 

@@ -165,9 +165,9 @@ TEST_F(Cli, BadMeshReferencedFromSpec) {
 
 TEST_F(Cli, BadUnitsFlagAndFormat) {
   const fs::path in = write("spec.json", kGood);
-  RunResult r = run("mesh " + in.string() + " -o " + (dir_ / "out.stl").string() + " --units furlong");
+  RunResult r = run("mesh " + in.string() + " -o " + (dir_ / "out.stl").string() + " --out-units furlong");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("error: --units: unknown length unit 'furlong'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("error: --out-units: unknown length unit 'furlong'"), std::string::npos) << r.err;
   r = run("mesh " + in.string() + " -o " + (dir_ / "out.xyz").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("unknown mesh format"), std::string::npos) << r.err;

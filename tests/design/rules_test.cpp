@@ -237,7 +237,13 @@ TEST(JunitXml, CountsAndEscaping) {
   EXPECT_EQ(failures, 2u);
   EXPECT_TRUE(contains(x, "message=\"d_x &lt;limit&gt; &amp; &quot;quoted&quot; &apos;x&apos;\"")) << x;
   EXPECT_FALSE(contains(x, "<limit>"));
-  EXPECT_TRUE(contains(x, "name=\"cr-size\"/>"));
+  // [ux] Passing rules carry their value, limit, unit, time and message too; the classname has
+  // no dots (CI tools split dotted classnames into packages).
+  EXPECT_TRUE(contains(x, "name=\"cr-size\" time=\"")) << x;
+  EXPECT_TRUE(contains(x, "<property name=\"value\" value=\"1\"/>")) << x;
+  EXPECT_TRUE(contains(x, "<property name=\"limit\" value=\"0.075\"/>")) << x;
+  EXPECT_TRUE(contains(x, "<system-out>ok</system-out>")) << x;
+  EXPECT_TRUE(contains(x, "classname=\"suite____\"")) << x;
   // Well-formed: every opened element is closed, in order.
   std::vector<std::string> stack;
   for (size_t p = x.find('<'); p != std::string::npos; p = x.find('<', p + 1)) {

@@ -203,6 +203,31 @@ class ErrorTest(TempDirTest):
             r.interpolate_rcs(79e9, 5, 0, "QQ")
         self.assertEqual(cm.exception.file, "pol")
 
+    def test_non_finite_angles_and_folders_are_input_errors(self):
+        # [ux] 6: NaN angles returned -300 dBsm (and with output= an internal error); the CLI refuses them.
+        m = tf.build_mesh({"type": "plate", "width": 0.05, "height": 0.05})
+        for bad in (np.array([45.0, np.nan]), [0.0, float("inf")]):
+            with self.assertRaises(tf.InputError) as cm:
+                tf.rcs(m, 79e9, theta_deg=bad, method="po", pols="VV")
+            self.assertEqual(cm.exception.file, "theta_deg")
+            self.assertIn("not finite", str(cm.exception))
+        with self.assertRaises(tf.InputError) as cm:
+            tf.rcs(m, 79e9, 0, phi_deg=[np.nan], method="po", pols="VV", output=self.path("m.csv"))
+        self.assertEqual(cm.exception.file, "phi_deg")
+        self.assertFalse(os.path.exists(self.path("m.csv")))
+        os.mkdir(self.path("adir.csv"))
+        with self.assertRaises(tf.InputError) as cm:
+            tf.rcs(m, 79e9, 0, method="po", pols="VV", output=self.path("adir.csv"))
+        self.assertIn("is a folder", str(cm.exception))
+
+    def test_angles_in_any_order(self):
+        # [ux] 2: a list out of order is a valid request, computed in ascending order.
+        m = tf.build_mesh({"type": "plate", "width": 0.05, "height": 0.05})
+        r = tf.rcs(m, 79e9, [10.0, 0.0, 5.0], method="po", pols="VV")
+        np.testing.assert_array_equal(r.theta_deg, [0, 5, 10])
+        ref = tf.rcs(m, 79e9, [0.0, 5.0, 10.0], method="po", pols="VV")
+        np.testing.assert_array_equal(r.s, ref.s)
+
 
 class RcsTest(TempDirTest):
     def test_plate_po_matches_closed_form(self):

@@ -135,6 +135,11 @@ TEST(ReportRules, JunitRoundTripAndMerge) {
   EXPECT_EQ(rows[1].id, "readout");
   EXPECT_FALSE(rows[1].pass);
   EXPECT_EQ(rows[1].message, b.message);
+  // [ux] The rows of the slow rules (read from JUnit) carry their value, limit and message.
+  EXPECT_EQ(rows[0].value, "0.078 m");
+  EXPECT_EQ(rows[0].limit, "0.0776 m");
+  EXPECT_EQ(rows[0].message, "ok");
+  EXPECT_EQ(rows[1].limit, "0.9");
   // Computed pitch (pass) merged with the JUnit readout verdict; a disagreement shows JUnit's.
   design::RuleResult pitchFail = a;
   pitchFail.pass = false;
