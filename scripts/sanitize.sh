@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# The sanitizer stage of scripts/test.sh (docs/hardening.md): clang, ASan + UBSan (-O1, frame
+# The sanitizer stage of scripts/test.sh (docs/hardening.md): the parsing / I/O / memory test
+# executables (TAGFORGE_SANITIZE_SUBSET, tests/CMakeLists.txt) and every fuzz corpus replay, built with
+# clang, ASan + UBSan (-O1, frame
 # pointers, UB fatal), no benchmarks, no Python module, the libFuzzer targets on; then ctest in
 # build-asan/. Tests labelled "slow_sanitized" are excluded here (they run in the normal stage;
 # see docs/hardening.md for the list and why).
@@ -16,7 +18,7 @@ cmake -S . -B build-asan -G Ninja "${launcher[@]}" \
   -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1 -DNDEBUG $san" \
   -DCMAKE_EXE_LINKER_FLAGS_SANITIZE="$san" \
   -DCMAKE_SHARED_LINKER_FLAGS_SANITIZE="$san" \
-  -DTAGFORGE_BUILD_BENCH=OFF -DTAGFORGE_BUILD_PYTHON=OFF -DTAGFORGE_BUILD_FUZZ=ON >/dev/null
+  -DTAGFORGE_BUILD_BENCH=OFF -DTAGFORGE_BUILD_PYTHON=OFF -DTAGFORGE_BUILD_FUZZ=ON -DTAGFORGE_SANITIZE_SUBSET=ON >/dev/null
 cmake --build build-asan -j "$jobs"
 built=$(date +%s)
 

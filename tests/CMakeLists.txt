@@ -8,16 +8,32 @@ option(TAGFORGE_TESTS_O1 "Compile the test code at -O1 in optimised builds" ON)
 
 # One GoogleTest executable per layer: NAME, LIBS (linked privately) and SOURCES; every test gets
 # TAGFORGE_SOURCE_DIR and is registered with ctest.
+# TAGFORGE_SANITIZE_SUBSET (set by scripts/sanitize.sh): the sanitizer stage builds and registers
+# only the executables marked SANITIZE, the tests that exercise parsing, I/O and memory (every
+# parser end to end through the CLI, the bad-input corpus, captures, meshes, Gerbers), plus every
+# fuzz corpus replay; the physics suites (em, readout, design, report, scale) run in the normal
+# stage only. docs/hardening.md has the split and why.
+option(TAGFORGE_SANITIZE_SUBSET "Build and register only the SANITIZE test executables (sanitizer stage)" OFF)
 function(tagforge_add_tests name)
-  cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
-  add_executable(${name} ${T_SOURCES})
+  cmake_parse_arguments(T "SANITIZE" "" "LIBS;SOURCES" ${ARGN})
+  set(skip FALSE)
+  if(TAGFORGE_SANITIZE_SUBSET AND NOT T_SANITIZE)
+    set(skip TRUE)
+  endif()
+  if(skip)
+    add_executable(${name} EXCLUDE_FROM_ALL ${T_SOURCES})
+  else()
+    add_executable(${name} ${T_SOURCES})
+  endif()
   if(TAGFORGE_TESTS_O1)
     target_compile_options(${name} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
   endif()
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main tagforge::warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE TAGFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(NOT skip)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 function(tagforge_test_source_optimized)
@@ -26,7 +42,7 @@ function(tagforge_test_source_optimized)
   endif()
 endfunction()
 
-tagforge_add_tests(tagforge_tests_geometry
+tagforge_add_tests(tagforge_tests_geometry SANITIZE
   LIBS tagforge::geometry tagforge::solid
   SOURCES
     geometry/units_test.cpp
@@ -38,7 +54,7 @@ tagforge_add_tests(tagforge_tests_geometry
     geometry/solid_test.cpp
     geometry/mesh_io_test.cpp)
 
-tagforge_add_tests(tagforge_tests_cli
+tagforge_add_tests(tagforge_tests_cli SANITIZE
   LIBS tagforge::core
   SOURCES
     cli/cli_test.cpp
@@ -109,12 +125,12 @@ endif()
 
 
 # ---- [data] capture tests ----
-tagforge_add_tests(tagforge_tests_capture
+tagforge_add_tests(tagforge_tests_capture SANITIZE
   LIBS tagforge::readout
   SOURCES
     readout/capture/capture_test.cpp)
 
-tagforge_add_tests(tagforge_tests_capture_cli
+tagforge_add_tests(tagforge_tests_capture_cli SANITIZE
   LIBS tagforge::core
   SOURCES
     cli/capture_cli_test.cpp)
@@ -123,7 +139,7 @@ add_dependencies(tagforge_tests_capture_cli tagforge)
 
 
 # ---- [data] fabrication tests ----
-tagforge_add_tests(tagforge_tests_fab
+tagforge_add_tests(tagforge_tests_fab SANITIZE
   LIBS tagforge::geometry tagforge::solid
   SOURCES
     geometry/fab_test.cpp)
@@ -172,7 +188,7 @@ add_dependencies(tagforge_tests_scale tagforge)
 
 # Fuzz corpus replay (tests/fuzz/replay.cmake): fuzz_replay_<target>.
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay.cmake)
-tagforge_add_tests(tagforge_tests_hardening
+tagforge_add_tests(tagforge_tests_hardening SANITIZE
   LIBS tagforge::em tagforge::geometry
   SOURCES
     hardening/bad_input_test.cpp

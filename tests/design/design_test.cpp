@@ -58,7 +58,7 @@ TEST(Design, MilliSignExample) {
   EXPECT_EQ(d.n_y, 1);
   EXPECT_GE(d.predicted_range_m, 10.0);
   EXPECT_TRUE(d.warnings.empty()) << d.warnings.front();
-  EXPECT_LT(d.seconds, 60.0);
+  // (No wall-clock limit here: bench/ measures time; d.seconds is reported, not tested.)
   // The spec parses and builds.
   const geometry::Spec s = geometry::parseSpec(designSpecJson(d), "design.json");
   const auto& p = std::get<geometry::CrArrayParams>(s.shape);

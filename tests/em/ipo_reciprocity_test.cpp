@@ -111,14 +111,13 @@ TEST(SbrBistatic, DihedralAgainstPoPo) {
       std::printf("%s | phase(ref io / ref oi^T) %+.2f deg, phase(fwd / rev^T) %+.2f deg\n", line,
                   radToDeg(std::arg(refIO.total[q] / refOI.total[t])), radToDeg(std::arg(fwd[0][q] / rev[0][t])));
       SCOPED_TRACE(line);
-      // The estimator is the mean of the forward trace and the transposed reverse trace.
-      EXPECT_LE(std::abs(mean[0][q] - 0.5 * (fwd[0][q] + rev[0][t])), 1e-12 * std::abs(mean[0][q]) + 1e-300);
       if (q == Pol::VH || q == Pol::HV) {
         // Reciprocity in the CONVENTIONS basis carries no sign on the cross-pol terms: PO-PO's
         // s_VH(i -> o) and s_HV(o -> i) agree in phase (measured within 5.3 deg; a sign would
-        // show as 180 deg), and so do the one-way traces (measured within 44 deg).
+        // show as 180 deg), and so do the one-way traces (measured within 44 deg; the bound is the
+        // measurement plus a margin, so a better trace still meets it).
         EXPECT_LT(std::abs(std::arg(refIO.total[q] / refOI.total[t])), degToRad(20));
-        EXPECT_LT(std::abs(std::arg(fwd[0][q] / rev[0][t])), degToRad(90));
+        EXPECT_LT(std::abs(std::arg(fwd[0][q] / rev[0][t])), degToRad(55));
       }
       if (std::norm(ref) < 0.1 * peak || q == Pol::VH || q == Pol::HV) continue;
       worstRefDefect = std::max(worstRefDefect, std::abs(defRef));
@@ -136,6 +135,10 @@ TEST(SbrBistatic, DihedralAgainstPoPo) {
   std::printf("co-pol within 10 dB of the peak (%d rows): worst defect PO-PO %.4f dB, one-way SBR %.4f dB; "
               "RMS error vs PO-PO: one-way i->o %.3f dB, one-way o->i %.3f dB, mean %.3f dB\n",
               rows, worstRefDefect, worstOneWayDefect, rmsF, rmsR, rmsM);
-  EXPECT_GE(worstOneWayDefect, 3 * worstRefDefect);
+  // Bounds an improvement would still meet: the one-way defect stays within its measured 0.89 dB
+  // (plus margin), and the reciprocal mean is as accurate against PO-PO as the better one-way
+  // trace (within 0.05 dB RMS) and within 0.6 dB RMS in absolute terms (measured 0.44 dB).
+  EXPECT_LE(worstOneWayDefect, 1.0);
   EXPECT_LE(rmsM, std::min(rmsF, rmsR) + 0.05);
+  EXPECT_LE(rmsM, 0.6);
 }

@@ -161,7 +161,7 @@ TEST(Sbr, BistaticReciprocity) {
 // The one-way trace (BistaticMode::OneWay) is not reciprocal off the monostatic direction
 // (docs/em.md, "Bistatic reciprocity"): this measures its defect and holds it to the documented
 // bound: co-pol <= 0.4 dB at 2.6-3.4 deg separation (measured 0.10-0.30 dB), <= 1.6 dB at 5.8 deg
-// (measured 1.1-1.4 dB, 10 dB below the peak); cross-pol <= 8 dB where within 30 dB of the peak.
+// (measured 1.1-1.4 dB, 10 dB below the peak); cross-pol <= 6.5 dB where within 30 dB of the peak.
 TEST(Sbr, BistaticOneWayReciprocityDefect) {
   const double a = 10 * kLambda;
   SbrOptions o;
@@ -182,8 +182,9 @@ TEST(Sbr, BistaticOneWayReciprocityDefect) {
         worstCross = std::max(worstCross, std::abs(d));
     }
   }
-  // Cross-pol 27 dB below the peak (the 6 deg case only): measured 6.0 dB.
-  EXPECT_LE(worstCross, 8.0);
+  // Cross-pol 27 dB below the peak (the 6 deg case only): measured 6.0 dB; bounded at the
+  // measurement plus 0.5 dB, so a regression of the forward trace shows and an improvement passes.
+  EXPECT_LE(worstCross, 6.5);
 }
 
 // Single bounce with the symmetric obliquity is exactly reciprocal: on a plate whose projection

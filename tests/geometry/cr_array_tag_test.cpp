@@ -89,16 +89,17 @@ TEST(CrArrayTag, MountingLongEdgeAlongXShortEdgesAt45Degrees) {
   EXPECT_NEAR(xf.linear().determinant(), 1.0, 1e-14);
   // The balanced-projection direction (a1, a2, a3) in edge coordinates: s1 = 1 -> 35.26 deg,
   // s1 = 3 -> about 65 deg, both at phi = 0 (CONVENTIONS.md).
-  for (double s1 : {1.0, 3.0, 69.1 / 23.0}) {
+  // Expected by hand: a1 and a2 at +-45 deg from vertical project (a/sqrt2 + a/sqrt2) = sqrt2 a
+  // on z and a3 on x, so tan(theta) = a3 / (sqrt2 a1) = s1 / sqrt2:
+  // s1 = 1 -> 35.2644 deg, s1 = 3 -> 64.7606 deg, s1 = 69.1 / 23 -> 64.7926 deg.
+  const std::pair<double, double> cases[] = {{1.0, 35.2644}, {3.0, 64.7606}, {69.1 / 23.0, 64.7926}};
+  for (auto [s1, expected] : cases) {
     p.a3 = s1 * p.a1;
     const Vec3 d = (xf.linear() * Vec3(p.a1, p.a2, p.a3)).normalized();
     const double theta = radToDeg(std::acos(d.z()));
-    const double expected = radToDeg(std::atan(s1 / std::sqrt(2.0)));
-    EXPECT_NEAR(theta, expected, 1e-9) << "s1 = " << s1;
+    EXPECT_NEAR(theta, expected, 1e-4) << "s1 = " << s1;
     EXPECT_NEAR(d.y(), 0.0, 1e-15);
   }
-  EXPECT_NEAR(radToDeg(std::atan(1 / std::sqrt(2.0))), 35.26, 0.01);
-  EXPECT_NEAR(radToDeg(std::atan(3 / std::sqrt(2.0))), 64.76, 0.01);
 }
 
 TEST(CrArrayTag, MountedFacesMutuallyPerpendicularAndOpenUpward) {

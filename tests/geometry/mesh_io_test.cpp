@@ -352,16 +352,14 @@ TEST_F(MeshIo, MissingFileAndFolderAreInputErrors) {
   expectReadError(file("folder.stl"), "cannot read mesh: ");
 }
 
+// A file that exists and opens but whose bytes cannot be read, made without permissions (the
+// documented set-up runs as root, which reads any file): a link to /proc/self/mem, whose
+// offset 0 is not mapped, so every read fails with EIO.
 TEST_F(MeshIo, UnreadableFileIsInputError) {
   const std::string locked = file("locked.stl");
-  writeMesh(exactMesh(), locked);
-  fs::permissions(locked, fs::perms::none);
-  if (std::ifstream(locked).good()) {
-    fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_write);
-    GTEST_SKIP() << "running with privileges that read any file (root): no unreadable file";
-  }
+  fs::create_symlink("/proc/self/mem", locked);
+  ASSERT_TRUE(fs::exists(locked));
   expectReadError(locked, "cannot read mesh: ");
-  fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_write);
 }
 
 TEST_F(MeshIo, GarbageTextIsNoTriangles) {
