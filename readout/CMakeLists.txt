@@ -5,6 +5,9 @@ find_package(nanoflann REQUIRED)
 
 add_library(tagforge_readout
   radar.cpp
+  hardware/antenna.cpp
+  hardware/phase_noise.cpp
+  hardware/receiver.cpp
   slant/rootmusic.cpp
   slant/range_fft.cpp
   slant/dbscan.cpp

@@ -1,4 +1,5 @@
 #include "readout/slant/rootmusic.h"
+#include "readout/hardware/fftw_lock.h"
 
 #include <fftw3.h>
 
@@ -36,14 +37,14 @@
 
 namespace tagforge::readout {
 
-namespace {
-
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
 std::mutex& fftwPlannerMutex() {
   static std::mutex m;
   return m;
 }
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 void checkCube(const IfCube& cube) {
   if (cube.samples < 3 || cube.channels < 1 || cube.chirps < 1)
