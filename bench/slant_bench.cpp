@@ -51,7 +51,8 @@ class ConstantCrModel final : public tr::CrAmplitudeModel {
 };
 
 tr::RadarParams radarFor(int config) {
-  tr::RadarParams r = tr::radarPreset("ti-iwr1443");
+  // The frame benchmarks run the ideal chain's cube (processing cost does not depend on it).
+  tr::RadarParams r = tr::idealRadar(tr::radarPreset("ti-iwr1443"));
   if (config == 0) {
     r.name = "custom";
     r.samples = 256;
@@ -148,6 +149,19 @@ void BM_SlantStage_Synthesize(benchmark::State& state, int config) {
 }
 BENCHMARK_CAPTURE(BM_SlantStage_Synthesize, 12ch_256, 0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SlantStage_Synthesize, default, 1)->Unit(benchmark::kMillisecond);
+
+// The same scatterers and pose through the calibrated ti-iwr1443 impairments (all blocks on):
+// compare with BM_SlantStage_Synthesize in the same run.
+void BM_SlantStage_SynthesizeImpaired(benchmark::State& state, int config) {
+  const Fixture& f = fixture(config);
+  tr::RadarParams radar = f.radar;
+  radar.impairments = tr::iwr1443Impairments();
+  for (auto _ : state) benchmark::DoNotOptimize(tr::synthesize(radar, f.scat, f.pose, f.synth));
+  perFrame(state);
+  state.counters["scatterers"] = static_cast<double>(f.scat.size());
+}
+BENCHMARK_CAPTURE(BM_SlantStage_SynthesizeImpaired, 12ch_256, 0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SlantStage_SynthesizeImpaired, default, 1)->Unit(benchmark::kMillisecond);
 
 void BM_SlantStage_FftBaseline(benchmark::State& state, int config) {
   const Fixture& f = fixture(config);

@@ -30,7 +30,9 @@ Requirements parseRequirements(const Json& j, const std::string& file) {
   q.file = file;
   {
     ObjectReader rr = r.object("radar");
-    q.radar = readout::parseRadar(rr);
+    // The design layer runs the ideal budget ([design-true] is where it learns the impairments;
+    // docs/readout.md, Known gaps).
+    q.radar = readout::idealRadar(readout::parseRadar(rr));
   }
   {
     ObjectReader g = r.object("read_region");

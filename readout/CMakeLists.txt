@@ -8,6 +8,10 @@ add_library(tagforge_readout
   hardware/antenna.cpp
   hardware/phase_noise.cpp
   hardware/receiver.cpp
+  hardware/impairments.cpp
+  hardware/channels.cpp
+  hardware/tag_as_built.cpp
+  hardware/ground.cpp
   slant/rootmusic.cpp
   slant/range_fft.cpp
   slant/dbscan.cpp

@@ -8,6 +8,77 @@
 
 namespace tagforge::readout {
 
+hardware::Impairments iwr1443Impairments() {
+  // Calibrated defaults; every value and its source is in the parameter tables of
+  // readout/hardware/*.h and in docs/readout.md (error budget, calibration).
+  hardware::Impairments m;
+  m.antenna.enabled = true;
+  m.receiver.enabled = true;
+  m.phase_noise.enabled = true;
+  m.chirp.enabled = true;
+  m.chirp.slope_error = 1e-4;     // fit: range error at (12.6 m, 45, 0) (MilliSign 7.2.1)
+  m.chirp.quadratic_hz = 0.5e6;
+  m.channels.enabled = true;
+  m.channels.tx_phase_rms = degToRad(2.5);
+  m.channels.rx_phase_rms = degToRad(5.0);
+  m.channels.gain_rms_db = 0.5;
+  m.channels.position_rms = 50e-6;
+  m.channels.seed = 1;
+  m.leakage.enabled = true;
+  m.losses.enabled = true;
+  m.losses.radome = fromDb(2.0);
+  m.losses.implementation = fromDb(0.0);  // fit: with tag.rcs_loss, MilliSign Fig. 11e (docs/readout.md)
+  m.ground.enabled = true;
+  m.tag.enabled = true;
+  m.tag.roughness_rms = 3.2e-6;   // CNC-machined aluminium, Ra 3.2 um (MilliSign 8.2: CNC)
+  m.tag.face_angle_rms = degToRad(0.25);  // ISO 2768-m angular tolerance (tag_as_built.h)
+  m.tag.rcs_loss = fromDb(12.0);          // fit: MilliSign Fig. 17e (tag_as_built.h)
+  return m;
+}
+
+RadarParams idealRadar(RadarParams p) {
+  p.impairments = hardware::Impairments::none();
+  return p;
+}
+
+hardware::AntennaModel antennaModel(const RadarParams& radar) {
+  hardware::AntennaModel a;
+  a.peak_gain = radar.antenna.peak_gain;
+  a.beamwidth_e = radar.antenna.beamwidth_e;
+  a.beamwidth_h = radar.antenna.beamwidth_h;
+  const auto& b = radar.impairments.antenna;
+  if (b.enabled) {
+    a.kind = b.kind;
+    a.elements_e = b.elements_e;
+    a.spacing_e = b.spacing_e;
+    a.front_to_back = b.front_to_back;
+  }
+  a.prepare();
+  return a;
+}
+
+double effectiveNoiseFigure(const RadarParams& radar) {
+  return radar.impairments.receiver.enabled ? radar.impairments.receiver.noise_figure : radar.noise_figure;
+}
+
+double impairmentLoss(const RadarParams& radar) {
+  const auto& l = radar.impairments.losses;
+  double loss = l.enabled ? l.radome * l.implementation : 1.0;
+  loss *= effectiveNoiseFigure(radar) / radar.noise_figure;
+  return loss;
+}
+
+double impairedSnr(const RadarParams& radar, double sigma_m2, double r_m, double u_h, double u_e, double u_b) {
+  const double g = antennaModel(radar).gain(u_h, u_e, u_b);
+  return snr(radar, sigma_m2, r_m, g, g) / impairmentLoss(radar);
+}
+
+double codingSnrFromBudget(double snr_b, double columns, double rho) {
+  if (!(snr_b > 1.0)) return 0.0;
+  const double m = 1.0 - 1.0 / std::sqrt(snr_b);
+  return m * m / (1.0 / (2.0 * columns * snr_b) + rho * rho);
+}
+
 double AntennaPattern::gain(double off_e, double off_h) const {
   const double ue = off_e / beamwidth_e, uh = off_h / beamwidth_h;
   return peak_gain * std::pow(10.0, -1.2 * (ue * ue + uh * uh));
@@ -66,6 +137,7 @@ RadarParams radarPreset(const std::string& name) {
     p.chirp_interval_s = 200e-6;
     p.mimo.tx = {{0, 0}, {2, 1}, {4, 0}};
     p.mimo.rx = {{0, 0}, {1, 0}, {2, 0}, {3, 0}};
+    p.impairments = iwr1443Impairments();
     return p;
   }
   if (name == "generic") {
@@ -178,6 +250,7 @@ RadarParams parseRadar(ObjectReader& r) {
     p.mimo.tx = {{0, 0}};
     p.mimo.rx = {{0, 0}};
   }
+  p.impairments = hardware::parseImpairments(r, "impairments", p.impairments);
   r.finish();
   return p;
 }
@@ -208,6 +281,8 @@ Json radarJson(const RadarParams& p) {
             {"chirp_interval_s", p.chirp_interval_s},
             {"mimo", {{"tx_lambda_half", p.mimo.tx}, {"rx_lambda_half", p.mimo.rx}, {"virtual_channels", p.txCount() * p.rxCount()}}}};
   if (p.min_detectable_power_w) j["min_detectable_power_w"] = *p.min_detectable_power_w;
+  // Only an impaired radar writes the key: ideal radars' JSON (design.json) stays as before.
+  if (p.impairments.any()) j["impairments"] = hardware::impairmentsJson(p.impairments);
   return j;
 }
 

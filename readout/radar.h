@@ -70,6 +70,7 @@
 #include <vector>
 
 #include "core/json_reader.h"
+#include "readout/hardware/impairments.h"
 
 namespace tagforge::readout {
 
@@ -112,6 +113,10 @@ struct RadarParams {
   std::optional<double> min_detectable_power_w;
   double chirp_interval_s = 0.0;  // start-to-start of consecutive (TDM) chirps
   MimoLayout mimo;
+  // Hardware impairments (readout/hardware/impairments.h). A default RadarParams and the JSON
+  // value "impairments": "none" are the ideal chain; the "ti-iwr1443" preset carries the
+  // calibrated defaults (docs/readout.md, error budget).
+  hardware::Impairments impairments;
 
   double wavelength() const;            // c / f_c
   double rangeResolution() const;       // c / (2 B)
@@ -128,6 +133,20 @@ struct RadarParams {
   int rxCount() const { return static_cast<int>(mimo.rx.size()); }
 };
 
+// The ti-iwr1443 preset's calibrated impairments (docs/readout.md).
+hardware::Impairments iwr1443Impairments();
+// The radar with every impairment off (the ideal chain).
+RadarParams idealRadar(RadarParams p);
+
+// The antenna model used by synthesis and link budgets: the "antenna" keys with the impairment
+// block's pattern (patch array) when enabled, else the ideal Gaussian.
+hardware::AntennaModel antennaModel(const RadarParams& radar);
+// Total extra loss of the impaired budget (linear >= 1): radome x implementation, and the noise
+// figure excess of the receiver block over the radar's "noise_figure".
+double impairmentLoss(const RadarParams& radar);
+// The noise figure the synthesis uses (the receiver block's when enabled).
+double effectiveNoiseFigure(const RadarParams& radar);
+
 // Known presets: "ti-iwr1443", "generic". Throws std::invalid_argument for an unknown name (the message
 // lists the known ones).
 RadarParams radarPreset(const std::string& name);
@@ -138,6 +157,20 @@ std::vector<std::string> radarPresetNames();
 RadarParams parseRadar(ObjectReader& r);
 // The radar as JSON (SI numbers), for design outputs.
 Json radarJson(const RadarParams& p);
+
+// The impaired link budget at a pose (the pattern toward the target, the impairment losses, the
+// receiver's noise figure): P_r G_p / (N L L_imp), gains from antennaModel at the target's
+// off-boresight direction u = (u_h, u_e, u_b) in the radar frame. With impairments "none" and
+// u = boresight this is snr() with the peak gain.
+double impairedSnr(const RadarParams& radar, double sigma_m2, double r_m, double u_h, double u_e, double u_b);
+// The paper's coding-peak SNR (mu1 - mu0)^2 / sigma^2 (readout/slant/slant.h) predicted from the
+// per-column link-budget SNR of one bit (snr_budget = P_r,bit G_p / N, linear; G_p = samples),
+// the C = channels x chirps columns the amplitudes are fitted over, and the relative spread rho
+// of the coding peaks' true amplitudes (pattern, CR-to-CR and bit-to-bit differences):
+//   mu1 = |A|, mu0 ~ |A| / sqrt(snr_budget) (noise roots' LS amplitude), sigma^2 = sigma_th^2 + (rho mu1)^2,
+//   sigma_th^2 = |A|^2 / (2 C snr_budget)  (the amplitude of a mean over C columns, in-phase noise),
+//   SNR_coding = (1 - snr_budget^-1/2)^2 / (1 / (2 C snr_budget) + rho^2)      (docs/readout.md, "One SNR").
+double codingSnrFromBudget(double snr_budget, double columns, double rho);
 
 // MilliSign Eq. 1 (W). gain_tx, gain_rx linear; sigma m^2; r m.
 double receivedPower(const RadarParams& radar, double sigma_m2, double r_m, double gain_tx, double gain_rx);

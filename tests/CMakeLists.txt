@@ -82,6 +82,7 @@ tagforge_add_tests(tagforge_tests_readout
     readout/slant/range_fft_test.cpp
     readout/slant/synth_test.cpp
     readout/slant/slant_test.cpp
+    readout/slant/impairments_test.cpp
     readout/hardware/hardware_test.cpp
     readout/fsk/fsk_synth_test.cpp
     readout/fsk/fsk_process_test.cpp

@@ -9,6 +9,9 @@
 #include "core/error.h"
 #include "core/units.h"
 #include "readout/radar.h"
+#include "readout/slant/slant.h"
+#include "readout/hardware/ground.h"
+#include "readout/hardware/tag_as_built.h"
 #include "em/rcs_map.h"
 #include "em/sbr.h"
 #include "geometry/spec.h"
@@ -18,6 +21,7 @@ namespace tagforge::readout {
 namespace {
 
 constexpr double kC = 299792458.0;
+constexpr double kFabRaysPerLambda = 8.0;  // SBR density of the nominal/perturbed CR pair (their ratio is used)
 
 double sincx(double x) { return std::abs(x) < 1e-12 ? 1.0 : std::sin(x) / x; }
 
@@ -66,7 +70,8 @@ class MapModel : public CrAmplitudeModel {
 class SbrModel : public CrAmplitudeModel {
  public:
   SbrModel(const geometry::CrArrayParams& p, double rpl)
-      : mesh_(geometry::makeMountedCr(p.a1, p.a2, p.a3, p.tilt, p.faces)) {
+      : SbrModel(geometry::makeMountedCr(p.a1, p.a2, p.a3, p.tilt, p.faces), rpl) {}
+  SbrModel(geometry::Mesh mesh, double rpl) : mesh_(std::move(mesh)) {
     em::SbrOptions o;
     o.rays_per_lambda = rpl;
     o.threads = 1;  // callers parallelise over look angles
@@ -106,14 +111,11 @@ std::shared_ptr<CrAmplitudeModel> mapCrModel(std::shared_ptr<const em::RcsMap> m
 std::shared_ptr<CrAmplitudeModel> sbrCrModel(const geometry::CrArrayParams& p, double rays_per_lambda) {
   return std::make_shared<SbrModel>(p, rays_per_lambda);
 }
-
-double groundGamma(const std::string& surface) {
-  if (surface == "grass") return fromDb(-10.0);
-  if (surface == "sand") return fromDb(-15.0);
-  if (surface == "water") return fromDb(-30.0);
-  if (surface == "metal") return fromDb(-40.0);
-  throw std::invalid_argument("unknown ground surface \"" + surface + "\"; known: \"sand\", \"grass\", \"water\", \"metal\"");
+std::shared_ptr<CrAmplitudeModel> sbrCrModelFromMesh(geometry::Mesh mesh, double rays_per_lambda) {
+  return std::make_shared<SbrModel>(std::move(mesh), rays_per_lambda);
 }
+
+double groundGamma(const std::string& surface) { return fromDb(hardware::surface(surface).gamma_db); }
 
 double weatherLoss(const std::string& weather) {
   if (weather == "clear") return 0.0;
@@ -260,8 +262,7 @@ RadarPose radarPoseAt(double r, double theta, double phi, const Vec3& look_at, d
 
 double patternGainToward(const RadarParams& radar, const RadarPose& pose, const Vec3& target, const Vec3& from) {
   const Vec3 u = (target - from).normalized();
-  const double ub = u.dot(pose.b());
-  return radar.antenna.gain(std::atan2(u.dot(pose.e()), ub), std::atan2(u.dot(pose.h()), ub));
+  return antennaModel(radar).gain(u.dot(pose.h()), u.dot(pose.e()), u.dot(pose.b()));
 }
 
 void azimuthElevation(const RadarPose& pose, const Vec3& point, double* az, double* el) {
@@ -282,8 +283,23 @@ cd platePoAmplitude(const Vec3& c, const Vec3& n, const Vec3& u, double w, doubl
   return cd(0.0, -amp);
 }
 
-std::vector<Scatterer> sceneScatterers(const Scene& scene, const RadarPose& pose, double freq_hz) {
+std::vector<Scatterer> sceneScatterers(const Scene& scene, const RadarPose& pose, double freq_hz,
+                                       const hardware::Impairments* imp) {
   std::vector<Scatterer> out;
+  const hardware::TagBlock* asBuilt = imp && imp->tag.enabled ? &imp->tag : nullptr;
+  std::optional<hardware::Surface> bounce;
+  if (imp && imp->ground.enabled && imp->ground.multipath && scene.ground) {
+    try {
+      bounce = hardware::surface(scene.ground->surface);
+    } catch (const std::invalid_argument&) {
+      // "custom" gamma: no permittivity, no specular bounce.
+    }
+  }
+  const double zg = imp ? -imp->ground.height : 0.0;
+  auto mirror = [&](const Vec3& v) { return Vec3(v.x(), v.y(), 2.0 * zg - v.z()); };
+  const double roughAmp = asBuilt ? hardware::roughnessAmplitudeFactor(asBuilt->roughness_rms, kC / freq_hz) /
+                                        std::sqrt(asBuilt->rcs_loss)
+                                  : 1.0;
   const Vec3 polWorld = scene.pol == em::Pol::VV ? pose.e() : pose.h();
   for (size_t ti = 0; ti < scene.tags.size(); ++ti) {
     const SceneTag& t = scene.tags[ti];
@@ -291,13 +307,45 @@ std::vector<Scatterer> sceneScatterers(const Scene& scene, const RadarPose& pose
     const Eigen::Matrix3d tagFromWorld = t.worldFromTag.linear().transpose();
     const auto box = geometry::crArrayFootprint(t.cr);
     const double width = box.sizes().y();
+    std::unique_ptr<hardware::TagOcclusion> occ;
+    if (asBuilt && asBuilt->occlusion) occ = std::make_unique<hardware::TagOcclusion>(t.cr);
+    // As built: each CR is one of `variants` perturbed CRs (face-angle errors), solved by SBR;
+    // its amplitude is the nominal model's times the variant's SBR ratio at the same look.
+    std::vector<std::shared_ptr<CrAmplitudeModel>> variants, nominal;
+    if (asBuilt && asBuilt->face_angle_rms > 0.0) {
+      std::mt19937_64 rng(mixSeed(asBuilt->seed, ti));
+      nominal.push_back(sbrCrModel(t.cr, kFabRaysPerLambda));
+      for (int v = 0; v < asBuilt->variants; ++v)
+        variants.push_back(sbrCrModelFromMesh(hardware::perturbedMountedCr(t.cr, asBuilt->face_angle_rms, rng), kFabRaysPerLambda));
+    }
+    const Vec3 radarInTag = t.worldFromTag.inverse() * pose.position;
     for (int bit = 0; bit < static_cast<int>(t.cr.bits.size()); ++bit) {
       if (t.cr.bits[size_t(bit)] == '1') {
         for (int row = 0; row < t.cr.n_y; ++row) {
           const Vec3 corner = t.worldFromTag * geometry::tagFromCr(t.cr, bit, row).translation();
           const em::Direction look = lookInTag(t.worldFromTag, corner, pose.position);
           const em::Amplitudes a = t.model->amplitude(look, freq_hz);
-          out.push_back({corner, projectPol(a, look, tagFromWorld, polWorld), int(ti), bit, row});
+          cd s = projectPol(a, look, tagFromWorld, polWorld);
+          if (!variants.empty()) {
+            const size_t v = size_t(mixSeed(asBuilt->seed, ti, uint64_t(bit), uint64_t(row)) % variants.size());
+            const cd sn = projectPol(nominal[0]->amplitude(look, freq_hz), look, tagFromWorld, polWorld);
+            const cd sv = projectPol(variants[v]->amplitude(look, freq_hz), look, tagFromWorld, polWorld);
+            if (std::abs(sn) > 0.0) s *= std::abs(sv) / std::abs(sn);
+          }
+          if (asBuilt) s *= roughAmp * (occ ? occ->factor(bit, row, radarInTag) : 1.0);
+          out.push_back({corner, s, int(ti), bit, row});
+          if (bounce && corner.z() > zg && pose.position.z() > zg) {
+            // Double bounce: the CR seen from the image radar, placed at its own image.
+            const Vec3 image = mirror(pose.position);
+            const em::Direction lookI = lookInTag(t.worldFromTag, corner, image);
+            const em::Amplitudes aI = t.model->amplitude(lookI, freq_hz);
+            cd sI = projectPol(aI, lookI, tagFromWorld, mirror(polWorld));
+            if (asBuilt) sI *= roughAmp * (occ ? occ->factor(bit, row, t.worldFromTag.inverse() * image) : 1.0);
+            const double sinPsi = ((corner.z() - zg) + (pose.position.z() - zg)) / (image - corner).norm();
+            const cd g = hardware::specularReflection(*bounce, std::asin(std::clamp(sinPsi, 0.0, 1.0)),
+                                                      scene.pol == em::Pol::VV, freq_hz);
+            if (sI != cd(0.0)) out.push_back({mirror(corner), g * g * sI, int(ti), bit, -2});
+          }
         }
       } else if (t.flat_zero_cells) {
         const Vec3 c = t.worldFromTag * Vec3(-bit * t.cr.d_x, box.center().y(), 0.0);

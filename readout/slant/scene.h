@@ -25,18 +25,15 @@
 // | plates[i].normal, .u       | -     | -              | unit normal, in-plane width direction           |
 // | plates[i].width, .height   | m     | -              | (0, 50 m]                                       |
 // | plates[i].cell             | m     | 0.1 m          | [5 mm, 1 m] PO sub-plate size                   |
-// | ground.surface             | -     | -              | "sand" | "grass" | "water" | "metal"            |
+// | ground.surface             | -     | -              | "sand" | "grass" | "asphalt" | "water" | "metal" (readout/hardware/ground.h) |
 // | ground.gamma               | dB    | from surface   | [-80, 0]: sigma0 = gamma cos(theta_i)           |
 // | ground.extent              | m     | 4 m            | (0, 40 m]: square patch centred on look_at      |
 // | ground.cell                | m     | 0.05 m         | [5 mm, 1 m]; cells = (extent/cell)^2 <= 200000  |
 // | ground.seed                | -     | 7              | speckle seed (complex Gaussian cell amplitudes) |
 //
-// Ground gamma (constant-gamma model, W band, assumed from the orders of magnitude in Ulaby &
-// Long, "Microwave Radar and Radiometric Remote Sensing" (2014) ch. 12 and the 94 GHz
-// measurements of Nashashibi & Ulaby; MilliSign Fig. 17 sees the n_y = 8 tag about 20 dB over
-// sand and grass and water/metal lower): grass -10 dB, sand -15 dB, water -30 dB, metal -40 dB.
-// Multipath (radar -> clutter -> tag -> radar) is not modelled: every scatterer is single-bounce
-// with its own monostatic amplitude.
+// Ground gamma (constant-gamma model, W band): the table and its sources are in
+// readout/hardware/ground.h (grass -10 dB, sand -15 dB, asphalt -20 dB, water -30 dB, metal -40 dB).
+// The ground bounce of the tag's CRs is the radar's "impairments.ground" block (sceneScatterers).
 #include <complex>
 #include <memory>
 #include <mutex>
@@ -50,6 +47,7 @@
 #include "core/json_reader.h"
 #include "em/types.h"
 #include "geometry/generators.h"
+#include "readout/hardware/impairments.h"
 
 namespace tagforge::em {
 class RcsMap;
@@ -75,6 +73,8 @@ class CrAmplitudeModel {
 std::shared_ptr<CrAmplitudeModel> mapCrModel(std::shared_ptr<const em::RcsMap> map, std::string path);
 // From SBR of the mounted CR unit, solved on demand per look direction (cached; thread-safe).
 std::shared_ptr<CrAmplitudeModel> sbrCrModel(const geometry::CrArrayParams& p, double rays_per_lambda = 10.0);
+// The same from any mesh of one CR in the mounted frame (a perturbed CR, readout/hardware/tag_as_built.h).
+std::shared_ptr<CrAmplitudeModel> sbrCrModelFromMesh(geometry::Mesh mesh, double rays_per_lambda = 10.0);
 
 struct SceneTag {
   std::string name;
@@ -158,8 +158,16 @@ struct Scatterer {
 // The radar's one-way pattern gain (linear) toward `target` from an antenna at `from`.
 double patternGainToward(const RadarParams& radar, const RadarPose& pose, const Vec3& target, const Vec3& from);
 
-// Every scatterer for this pose (amplitudes at freq_hz, the centre frequency).
-std::vector<Scatterer> sceneScatterers(const Scene& scene, const RadarPose& pose, double freq_hz);
+// Every scatterer for this pose (amplitudes at freq_hz, the centre frequency). With `imp` (the
+// radar's impairments): the "tag" block scales each CR by its roughness loss and self-occlusion
+// (readout/hardware/tag_as_built.h); the "ground" block adds, for a scene with a named ground
+// surface, each CR's double ground bounce by the image method (readout/hardware/ground.h): a
+// scatterer at the CR's mirror image below the ground plane with s' = Gamma(psi)^2 s_CR(toward
+// the image radar). The single-bounce cross paths (radar -> CR -> ground -> radar) need the CR's
+// bistatic return between directions 2 psi apart, outside a trihedral's ~lambda/a retro lobe
+// for psi > ~5 deg, and are left out.
+std::vector<Scatterer> sceneScatterers(const Scene& scene, const RadarPose& pose, double freq_hz,
+                                       const hardware::Impairments* imp = nullptr);
 
 // Monostatic PO amplitude of a PEC rectangular plate (centre c, normal n, width w along u,
 // height h along n x u) for a radar at `radar`, phase referenced to c:

@@ -290,7 +290,8 @@ SlantReadout readSlant(const RadarParams& radar, const Scene& scene, const Slant
     p.velocity = scene.velocity;
     return p;
   }();
-  std::vector<Scatterer> scat = sceneScatterers(scene, pose0, radar.center_freq_hz);
+  std::vector<Scatterer> scat =
+      sceneScatterers(scene, pose0, radar.center_freq_hz, radar.impairments.any() ? &radar.impairments : nullptr);
   std::vector<TagResponse> direct;
   if (run.direct_sbr) {
     // The tags come from SBR of their whole meshes instead of one point per CR.

@@ -16,6 +16,15 @@
 // Thermal noise: complex Gaussian per sample, E|w|^2 = k T B_n F.
 // The IF tone of range R therefore sits at -2 R S / (c f_s) cycles per sample (see
 // RadarParams::rangeOfFreq).
+//
+// Impairments (radar.impairments, readout/hardware/; none: the loop above, bit for bit): the
+// pattern of antennaModel() toward each element; per-TX/RX complex gains and phase-centre offsets
+// (channels); A scaled by (radome x implementation)^-1/2 (losses) and by the IF filter's response
+// at the tone's beat -S d / c (receiver); the true slope S (1 + slope_error) and the quadratic
+// non-linearity D q(t) adding -2 pi D q(t_n) tau (chirp); per chirp one LO phase-noise realization
+// whose residual phi(t) - phi(t - tau) multiplies every echo of delay tau (phase_noise); the
+// TX-to-RX leakage tone (leakage); noise with the receiver's noise figure; then IQ imbalance, DC
+// offset and the ADC (receiver).
 #include <cstdint>
 #include <vector>
 

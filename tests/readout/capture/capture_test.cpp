@@ -231,7 +231,7 @@ TEST_F(Capture, TiConfigErrorsNameTheLine) {
 TEST_F(Capture, TiRoundTripIsBitIdenticalOnTheCounts) {
   for (TiLayout layout : {TiLayout::Xwr16xx, TiLayout::Xwr14xx})
     for (bool real : {false, true}) {
-      RadarParams radar = radarPreset("ti-iwr1443");
+      RadarParams radar = idealRadar(radarPreset("ti-iwr1443"));
       radar.samples = 16;
       radar.sample_rate_hz = 16 / radar.chirp_duration_s;
       radar.chirps = 3;
@@ -284,7 +284,7 @@ TEST_F(Capture, TiQuantizationScaleAndError) {
 }
 
 TEST_F(Capture, NeutralRoundTripIsBitIdentical) {
-  RadarParams radar = radarPreset("ti-iwr1443");
+  RadarParams radar = idealRadar(radarPreset("ti-iwr1443"));
   radar.samples = 8;
   radar.sample_rate_hz = 8 / radar.chirp_duration_s;
   radar.chirps = 2;
@@ -406,7 +406,7 @@ TEST_F(Capture, RealSampledTiCaptureDecodesTheTag) {
   st.cr = tag;
   st.model = sbrCrModel(tag, 8.0);
   scene.tags.push_back(st);
-  const RadarParams radar = radarPreset("ti-iwr1443");
+  const RadarParams radar = idealRadar(radarPreset("ti-iwr1443"));
   SlantRun run;
   run.frames = 2;
   run.seed = 4;

@@ -34,7 +34,7 @@ SceneTag sceneTag(const std::string& name, const std::string& bits) {
 
 // Fig. 7: four point reflectors "1101", sigma1 / sigma0 = 20 dB, d_x = 2 R_res, r = 10 m.
 struct Fig7 {
-  RadarParams radar = radarPreset("ti-iwr1443");
+  RadarParams radar = idealRadar(radarPreset("ti-iwr1443"));
   std::vector<Scatterer> scat;
   RadarPose pose;
   std::vector<double> bitRange;
@@ -86,7 +86,7 @@ TEST(SlantFig7, RootMusicDecodes1101AndFftDoesNot) {
 }
 
 TEST(SlantFig7, RootMusicKeepsBitPowerRatioAcrossLookAngles) {
-  const double rres = radarPreset("ti-iwr1443").rangeResolution();
+  const double rres = idealRadar(radarPreset("ti-iwr1443")).rangeResolution();
   double minMusic = 1e9, minFft = 1e9;
   for (double th = 30.0; th <= 60.0 + 1e-9; th += 5.0) {
     const Fig7 f(th);
@@ -119,7 +119,7 @@ TEST(SlantReadout, MilliSign11000101At12p6m) {
   SlantRun run;
   run.frames = 8;
   run.seed = 3;
-  const SlantReadout r = readSlant(radarPreset("ti-iwr1443"), s, SlantProcessing{}, 12.6, 45 * kDeg, 0.0, run);
+  const SlantReadout r = readSlant(idealRadar(radarPreset("ti-iwr1443")), s, SlantProcessing{}, 12.6, 45 * kDeg, 0.0, run);
   const TagReadout& t = r.tags.front();
   std::printf("  decoded %s rate %.3f SNR %.1f dB range err %.2f mm az %.3f el %.3f deg\n", t.decoded.c_str(),
               t.detection_rate, t.snr_db, t.range_error_m * 1e3, t.azimuth_error_deg, t.elevation_error_deg);
@@ -137,7 +137,7 @@ TEST(SlantReadout, DeterministicForSeed) {
   SlantRun run;
   run.frames = 2;
   run.seed = 11;
-  const RadarParams radar = radarPreset("ti-iwr1443");
+  const RadarParams radar = idealRadar(radarPreset("ti-iwr1443"));
   const SlantReadout a = readSlant(radar, s, SlantProcessing{}, 10.0, 50 * kDeg, 5 * kDeg, run);
   const SlantReadout b = readSlant(radar, s, SlantProcessing{}, 10.0, 50 * kDeg, 5 * kDeg, run);
   EXPECT_EQ(a.tags[0].snr_db, b.tags[0].snr_db);
@@ -158,7 +158,7 @@ TEST(SlantReadout, TwoTagsHorizontalAndVerticalInOneFrame) {
   s.tags.push_back(v);
   SlantRun run;
   run.frames = 4;
-  const SlantReadout r = readSlant(radarPreset("ti-iwr1443"), s, SlantProcessing{}, 12.6, 45 * kDeg, 0.0, run);
+  const SlantReadout r = readSlant(idealRadar(radarPreset("ti-iwr1443")), s, SlantProcessing{}, 12.6, 45 * kDeg, 0.0, run);
   for (const auto& t : r.tags)
     std::printf("  %s: decoded %s rate %.3f SNR %.1f dB\n", t.name.c_str(), t.decoded.c_str(), t.detection_rate, t.snr_db);
   ASSERT_EQ(r.tags.size(), 2u);
@@ -183,7 +183,7 @@ TEST(SlantReadout, MetalWallAndVanDoNotStopDetection) {
   s.points.push_back({Vec3(-0.6 - 1.5, 1.0, 1.0), 100.0});
   SlantRun run;
   run.frames = 4;
-  const SlantReadout r = readSlant(radarPreset("ti-iwr1443"), s, SlantProcessing{}, 12.6, 45 * kDeg, 0.0, run);
+  const SlantReadout r = readSlant(idealRadar(radarPreset("ti-iwr1443")), s, SlantProcessing{}, 12.6, 45 * kDeg, 0.0, run);
   const TagReadout& t = r.tags.front();
   std::printf("  with wall and van: decoded %s rate %.3f SNR %.1f dB (%zu cloud points)\n", t.decoded.c_str(),
               t.detection_rate, t.snr_db, r.last.cloud.size());
@@ -213,7 +213,7 @@ TEST(SlantReadout, DirectSbrOfWholeTagAgreesWithPointModel) {
   s.tags.push_back(sceneTag("tag", "11000101"));
   SlantRun run;
   run.frames = 2;
-  const RadarParams radar = radarPreset("ti-iwr1443");
+  const RadarParams radar = idealRadar(radarPreset("ti-iwr1443"));
   const SlantReadout points = readSlant(radar, s, SlantProcessing{}, 12.6, 45 * kDeg, 0.0, run);
   run.direct_sbr = true;
   run.direct.rays_per_lambda = 6.0;
@@ -233,7 +233,7 @@ TEST(SlantReadout, MovingRadarAndFogStillDecode) {
   s.atmospheric_loss_db_per_m = weatherLoss("fog");
   SlantRun run;
   run.frames = 4;
-  const SlantReadout r = readSlant(radarPreset("ti-iwr1443"), s, SlantProcessing{}, 12.0, 45 * kDeg, 0.0, run);
+  const SlantReadout r = readSlant(idealRadar(radarPreset("ti-iwr1443")), s, SlantProcessing{}, 12.0, 45 * kDeg, 0.0, run);
   const TagReadout& t = r.tags.front();
   std::printf("  7 m/s in fog: decoded %s rate %.2f SNR %.1f dB range err %.2f mm\n", t.decoded.c_str(), t.detection_rate,
               t.snr_db, t.range_error_m * 1e3);
@@ -254,7 +254,7 @@ TEST(SlantReadout, SandGroundClutterKeepsTheTagAbove) {
   s.ground = g;
   SlantRun run;
   run.frames = 2;
-  const SlantReadout r = readSlant(radarPreset("ti-iwr1443"), s, SlantProcessing{}, 5.0 * std::sqrt(2.0), 45 * kDeg, 0.0, run);
+  const SlantReadout r = readSlant(idealRadar(radarPreset("ti-iwr1443")), s, SlantProcessing{}, 5.0 * std::sqrt(2.0), 45 * kDeg, 0.0, run);
   const TagReadout& t = r.tags.front();
   std::printf("  on sand: decoded %s rate %.2f SNR %.1f dB\n", t.decoded.c_str(), t.detection_rate, t.snr_db);
   EXPECT_EQ(t.decoded, "11000101");

@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kC = 299792458.0;
 
-RadarParams iwr() { return radarPreset("ti-iwr1443"); }
+RadarParams iwr() { return idealRadar(radarPreset("ti-iwr1443")); }
 
 // A radar at (r, 0, 0) looking along -x (boresight), h = -y, e = +z.
 RadarPose poseOnX(double r) { return radarPoseAt(r, M_PI / 2, 0.0, Vec3::Zero()); }

@@ -1,0 +1,208 @@
+// The impaired chain: "none" is the ideal chain bit for bit, parsing errors carry their JSON
+// pointer, and the calibrated ti-iwr1443 preset against MilliSign's measured figures
+// (Sec. 7.2.1, 7.3.2 / Fig. 11e, Fig. 17e) with ONE parameter set.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "core/error.h"
+#include "readout/slant/scene.h"
+#include "readout/slant/slant.h"
+#include "readout/slant/synth.h"
+#include "support/near.h"
+
+namespace tagforge::readout {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+geometry::CrArrayParams millisign8() {
+  geometry::CrArrayParams p;
+  p.bits = "11000101";
+  p.d_x = 0.075;
+  p.n_y = 8;
+  p.p_y = 0.036;
+  p.a1 = p.a2 = 0.023;
+  p.a3 = 0.0691;
+  return p;
+}
+
+Scene tagScene() {
+  Scene s;
+  SceneTag t;
+  t.name = "tag";
+  t.cr = millisign8();
+  t.model = sbrCrModel(t.cr, 8.0);
+  s.tags.push_back(t);
+  return s;
+}
+
+RadarParams parse(const std::string& text) {
+  const Json j = Json::parse(text);
+  ObjectReader r(j, "radar.json", "");
+  return parseRadar(r);
+}
+
+TEST(Impairments, NoneIsTheIdealChainBitForBit) {
+  const RadarParams a = idealRadar(radarPreset("ti-iwr1443"));
+  const RadarParams b = parse(R"({"preset": "ti-iwr1443", "impairments": "none"})");
+  EXPECT_FALSE(b.impairments.any());
+  std::vector<Scatterer> sc = {{Vec3(-0.1, 0.02, 0.0), cd(0.05, 0.01), 0, 0, 0}};
+  const RadarPose pose = radarPoseAt(10.0, 45 * kDeg, 0.0, Vec3::Zero());
+  SynthOptions o;
+  const IfCube ca = synthesize(a, sc, pose, o), cb = synthesize(b, sc, pose, o);
+  ASSERT_EQ(ca.data.size(), cb.data.size());
+  for (size_t i = 0; i < ca.data.size(); ++i) ASSERT_EQ(ca.data[i], cb.data[i]) << "sample " << i;
+  // Every block switched off one by one is also the ideal chain.
+  const RadarParams c = parse(R"({"preset": "ti-iwr1443", "impairments": {"antenna": "none", "receiver": {"enabled": false},
+    "phase_noise": "none", "chirp": "none", "channels": "none", "leakage": "none", "losses": "none", "ground": "none", "tag": "none"}})");
+  EXPECT_FALSE(c.impairments.any());
+  EXPECT_TRUE(radarPreset("ti-iwr1443").impairments.any()) << "the preset carries the calibrated impairments";
+}
+
+TEST(Impairments, BadKeysUnitsAndRangesNameTheirPointer) {
+  auto expectPtr = [](const std::string& text, const std::string& ptr) {
+    try {
+      parse(text);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(ptr), std::string::npos) << e.what() << " (expected " << ptr << ")";
+    }
+  };
+  expectPtr(R"({"preset": "ti-iwr1443", "impairments": {"receiver": {"bogus": 1}}})", "/impairments/receiver/bogus");
+  expectPtr(R"({"preset": "ti-iwr1443", "impairments": {"nope": {}}})", "/impairments/nope");
+  expectPtr(R"({"preset": "ti-iwr1443", "impairments": {"receiver": {"hpf_corner": "175 parsec"}}})", "/impairments/receiver/hpf_corner");
+  expectPtr(R"({"preset": "ti-iwr1443", "impairments": {"losses": {"implementation": "-3 dB"}}})", "/impairments/losses/implementation");
+  expectPtr(R"({"preset": "ti-iwr1443", "impairments": {"phase_noise": {"mask": [[1e6, -93], [1e5, -80]]}}})", "/impairments/phase_noise/mask/1/0");
+  expectPtr(R"({"preset": "ti-iwr1443", "impairments": "some"})", "/impairments");
+  const RadarParams ok = parse(R"({"preset": "ti-iwr1443", "impairments": {"losses": {"implementation": "3 dB"}, "channels": "none"}})");
+  EXPECT_PRED_FORMAT3(tagforge::test::nearRel, ok.impairments.losses.implementation, std::pow(10.0, 0.3), 1e-12);
+  EXPECT_FALSE(ok.impairments.channels.enabled);
+  EXPECT_TRUE(ok.impairments.receiver.enabled) << "blocks not given keep the preset's";
+}
+
+SlantReadout readAt(const RadarParams& radar, double r, double thetaDeg, double phiDeg, int frames, uint64_t seed = 1) {
+  SlantRun run;
+  run.frames = frames;
+  run.seed = seed;
+  return readSlant(radar, tagScene(), SlantProcessing{}, r, thetaDeg * kDeg, phiDeg * kDeg, run);
+}
+
+void print(const char* what, const TagReadout& t) {
+  std::printf("  %s: decoded %s rate %.3f SNR %.1f dB range err %.2f mm az %.3f el %.3f deg\n", what, t.decoded.c_str(),
+              t.detection_rate, t.snr_db, 1e3 * t.range_error_m, t.azimuth_error_deg, t.elevation_error_deg);
+}
+
+// MilliSign 7.2.1: 3.5 mm, 0.55 / 0.97 deg at (12.6 m, 45, 0); accepted 1.75-7 mm, 0.28-1.1 / 0.5-1.9 deg.
+TEST(CalibratedPreset, AccuracyAtThePapersPose) {
+  const TagReadout t = readAt(radarPreset("ti-iwr1443"), 12.6, 45, 0, 32).tags.front();
+  print("(12.6 m, 45, 0) impaired", t);
+  std::printf("  measured (MilliSign 7.2.1): 3.5 mm, 0.55 / 0.97 deg\n");
+  EXPECT_GE(t.range_error_m, 1.75e-3);
+  EXPECT_LE(t.range_error_m, 7e-3);
+  EXPECT_GE(t.azimuth_error_deg, 0.28);
+  EXPECT_LE(t.azimuth_error_deg, 1.1);
+  EXPECT_GE(t.elevation_error_deg, 0.5);
+  EXPECT_LE(t.elevation_error_deg, 1.9);
+}
+
+// MilliSign 7.3.2 / Fig. 11e: detection >= 0.9 at 10 m, < 0.9 at 15 m at (45, 0), (60, 0); < 0.9
+// at 15 m at (45, 15).
+TEST(CalibratedPreset, DetectionRateAgainstDistance) {
+  const RadarParams radar = radarPreset("ti-iwr1443");
+  const int frames = 16;
+  for (auto [th, ph] : {std::pair{45.0, 0.0}, std::pair{60.0, 0.0}, std::pair{45.0, 15.0}}) {
+    const TagReadout near10 = readAt(radar, 10.0, th, ph, frames).tags.front();
+    const TagReadout far15 = readAt(radar, 15.0, th, ph, frames).tags.front();
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "(10 m, %.0f, %.0f)", th, ph);
+    print(buf, near10);
+    std::snprintf(buf, sizeof buf, "(15 m, %.0f, %.0f)", th, ph);
+    print(buf, far15);
+    if (ph == 0.0) EXPECT_GE(near10.detection_rate, 0.9) << "theta " << th << " (measured: >= 0.9)";
+    EXPECT_LT(far15.detection_rate, 0.9) << "theta " << th << " phi " << ph << " (measured: < 0.9)";
+  }
+}
+
+// No reads from behind or below the tag plane (the --direct-sbr model does not read there either).
+TEST(CalibratedPreset, NothingFromBehindOrBelowTheTagPlane) {
+  const RadarParams radar = radarPreset("ti-iwr1443");
+  for (double th : {85.0, 90.0, 95.0, 100.0, 180.0}) {
+    const TagReadout t = readAt(radar, 10.0, th, 0.0, 4).tags.front();
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "theta %.0f", th);
+    print(buf, t);
+    EXPECT_EQ(t.detection_rate, 0.0) << "theta " << th;
+  }
+}
+
+}  // namespace
+}  // namespace tagforge::readout
+
+namespace tagforge::readout {
+namespace {
+
+// Per '1' bit: the coherent sum of its CRs' amplitudes, as one scatterer at the bit's mean corner.
+std::vector<Scatterer> bitScatterers(const std::vector<Scatterer>& sc, int nbits) {
+  std::vector<Scatterer> bits;
+  for (int b = 0; b < nbits; ++b) {
+    Scatterer s;
+    int n = 0;
+    for (const auto& x : sc)
+      if (x.tag == 0 && x.bit == b && x.row >= 0) {
+        s.s += x.s;
+        s.position += x.position;
+        ++n;
+      }
+    if (n == 0) continue;
+    s.position /= n;
+    s.bit = b;
+    bits.push_back(s);
+  }
+  return bits;
+}
+
+// MilliSign Fig. 17e: at 5 m height and 45 deg slant the n_y = 8 tag stands ~20 dB (15-25) above
+// sand and grass; water and metal return less than sand. Tag: the mean '1'-bit power; ground: the
+// expected (incoherent) power of the ground cells in the tag's range cell, through the same pattern.
+TEST(CalibratedPreset, Fig17eTagAboveGroundSurfaces) {
+  const RadarParams radar = radarPreset("ti-iwr1443");
+  const Scene scene = tagScene();
+  const RadarPose pose = radarPoseAt(5.0 * std::sqrt(2.0), 45 * kDeg, 0.0, sceneLookAt(scene));
+  const auto sc = sceneScatterers(scene, pose, radar.center_freq_hz, &radar.impairments);
+  const auto bits = bitScatterers(sc, 8);
+  ASSERT_FALSE(bits.empty());
+  double ptag = 0.0;
+  for (const auto& b : bits) ptag += scattererPower(radar, b, pose, 0.0);
+  ptag /= double(bits.size());
+  const double r0 = (bits.front().position - pose.position).norm(), rres = radar.rangeResolution();
+  std::map<std::string, double> over;
+  for (const std::string surf : {"sand", "grass", "asphalt", "water", "metal"}) {
+    const double gamma = groundGamma(surf), cell = 0.01;
+    double pg = 0.0;
+    for (double x = -1.0; x <= 1.0; x += cell)
+      for (double y = -6.0; y <= 6.0; y += cell) {
+        const Vec3 c(x, y, 0.0);
+        if (std::abs((c - pose.position).norm() - r0) > 0.5 * rres) continue;
+        const double cosi = (pose.position - c).normalized().z();
+        Scatterer s;
+        s.position = c;
+        s.s = std::sqrt(gamma * cosi * cell * cell);
+        pg += scattererPower(radar, s, pose, 0.0);
+      }
+    over[surf] = 10 * std::log10(ptag / pg);
+    std::printf("  Fig. 17e: tag over %-7s %.1f dB (measured: ~20 dB over sand and grass; water, metal below sand)\n",
+                surf.c_str(), over[surf]);
+  }
+  for (const char* s : {"sand", "grass"}) {
+    EXPECT_GE(over[s], 15.0) << s;
+    EXPECT_LE(over[s], 25.0) << s;
+  }
+  EXPECT_GT(over["water"], over["sand"]);
+  EXPECT_GT(over["metal"], over["sand"]);
+}
+
+}  // namespace
+}  // namespace tagforge::readout
