@@ -20,7 +20,7 @@
 //
 // "impairments.losses":
 // | radome         | dB (two-way) | 2 dB  | [0, 30] dB | UAV housing/radome over the EVM: 0.5-1 dB one-way typical at 77 GHz (assumed) |
-// | implementation | dB           | 22 dB | [0, 40] dB | documented fit: the remainder of MilliSign Fig. 11e's detection limit (docs/readout.md, calibration) |
+// | implementation | dB           | 0 dB  | [0, 40] dB | documented fit: with tag.rcs_loss (Fig. 17e) the Fig. 11e detection limit needs no further loss (docs/readout.md, calibration) |
 #include <array>
 #include <complex>
 #include <vector>

@@ -7,12 +7,17 @@
 //   antenna      readout/hardware/antenna.h
 //   receiver     readout/hardware/receiver.h
 //   phase_noise  readout/hardware/phase_noise.h
-//   chirp        readout/hardware/chirp.h          (slope error, slope non-linearity)
-//   channels     readout/hardware/channels.h       (per-TX/RX gain, phase and position residuals)
-//   leakage      readout/hardware/leakage.h        (TX-to-RX coupling)
-//   losses       readout/hardware/losses.h         (radome/housing, implementation)
-//   ground       readout/hardware/ground.h         (specular ground bounce; clutter sigma0 table)
-//   tag          readout/hardware/tag_as_built.h   (CR fabrication errors, self-occlusion)
+//   channels, leakage, losses   readout/hardware/channels.h
+//   tag          readout/hardware/tag_as_built.h   (roughness, face-angle errors, self-occlusion, rcs_loss)
+//   ground       readout/hardware/ground.h (surfaces) and the table below
+//   chirp        the table below
+//
+// | key (JSON)             | unit | default (ti-iwr1443) | valid range     | source |
+// |------------------------|------|----------------------|-----------------|--------|
+// | chirp.slope_error_ppm  | ppm  | 100                  | [-1e4, 1e4]     | documented fit to MilliSign 7.2.1's 3.5 mm range error at 12.6 m (eps R = 1.26 mm); stands for every range-proportional bias (slope, sample-clock and range-bias calibration residuals) |
+// | chirp.quadratic        | Hz   | 0.5 MHz              | [-1 GHz, 1 GHz] | assumed: peak deviation of a bowed ramp, 1.25e-4 of the 4 GHz sweep (fractional-N ramp generators stay within 1e-4..1e-3, Brooker, "Understanding millimetre wave FMCW radars", 2005) |
+// | ground.multipath       | bool | true                 |                 | double ground bounce of each CR (scene.h) when the scene has a named ground |
+// | ground.height          | m    | 0                    | [0, 100]        | ground plane at world z = -height |
 // A default-constructed Impairments is "none": the ideal chain, bit-identical to the code before
 // the impairments existed.
 #include <cstdint>

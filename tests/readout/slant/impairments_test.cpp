@@ -121,7 +121,9 @@ TEST(CalibratedPreset, DetectionRateAgainstDistance) {
     print(buf, near10);
     std::snprintf(buf, sizeof buf, "(15 m, %.0f, %.0f)", th, ph);
     print(buf, far15);
-    if (ph == 0.0) EXPECT_GE(near10.detection_rate, 0.9) << "theta " << th << " (measured: >= 0.9)";
+    if (ph == 0.0) {
+      EXPECT_GE(near10.detection_rate, 0.9) << "theta " << th << " (measured: >= 0.9)";
+    }
     EXPECT_LT(far15.detection_rate, 0.9) << "theta " << th << " phi " << ph << " (measured: < 0.9)";
   }
 }
@@ -202,6 +204,98 @@ TEST(CalibratedPreset, Fig17eTagAboveGroundSurfaces) {
   }
   EXPECT_GT(over["water"], over["sand"]);
   EXPECT_GT(over["metal"], over["sand"]);
+}
+
+}  // namespace
+}  // namespace tagforge::readout
+
+namespace tagforge::readout {
+namespace {
+
+class ConstantCr : public CrAmplitudeModel {
+ public:
+  explicit ConstantCr(double s) : s_(s) {}
+  em::Amplitudes amplitude(const em::Direction&, double) const override {
+    em::Amplitudes a;
+    a[em::Pol::VV] = s_;
+    a[em::Pol::HH] = s_;
+    return a;
+  }
+  std::string describe() const override { return "constant"; }
+
+ private:
+  double s_;
+};
+
+// One SNR: the readout's coding-peak SNR (mu1 - mu0)^2 / sigma^2 against codingSnrFromBudget fed
+// by the link budget alone: per-column SNR_b = P_r G_p / N of every bit (radar equation with the
+// pattern, samples as G_p), their amplitude spread rho (1/r^2 over the tag) and C = 12 x 32
+// columns. Equal point CRs (one row) so the budget knows every amplitude; two levels (SNR_b 27 and
+// 16 dB). Every decodable level is spread-bound (2 C SNR_b >> 1 / rho^2): the readout's LS and
+// root selection add spread of their own, so the relation holds to ~3 dB (docs/readout.md).
+TEST(OneSnr, CodingSnrFollowsTheLinkBudget) {
+  const RadarParams radar = idealRadar(radarPreset("ti-iwr1443"));
+  for (const double s : {1.0, 0.3}) {
+    Scene scene;
+    SceneTag t;
+    t.name = "tag";
+    t.cr = millisign8();
+    t.cr.n_y = 1;
+    t.flat_zero_cells = false;
+    t.model = std::make_shared<ConstantCr>(s);
+    scene.tags.push_back(t);
+    const RadarPose pose = radarPoseAt(12.6, 45 * kDeg, 0.0, sceneLookAt(scene));
+    const auto sc = sceneScatterers(scene, pose, radar.center_freq_hz);
+    const double n0 = noisePower(radar);
+    double snrb = 0.0, mean = 0.0, m2 = 0.0;
+    for (const auto& x : sc) {
+      const double p = scattererPower(radar, x, pose, 0.0);
+      snrb += p * radar.samples / n0;
+      mean += std::sqrt(p);
+      m2 += p;
+    }
+    const double nb = double(sc.size());
+    snrb /= nb;
+    mean /= nb;
+    const double rho = std::sqrt(std::max(0.0, m2 / nb - mean * mean) * nb / (nb - 1)) / mean;
+    const double predicted = 10 * std::log10(codingSnrFromBudget(snrb, 12.0 * 32.0, rho));
+    SlantRun run;
+    run.frames = 8;
+    const TagReadout r = readSlant(radar, scene, SlantProcessing{}, 12.6, 45 * kDeg, 0.0, run).tags.front();
+    std::printf("  s = %.2f: SNR_b %.1f dB, rho %.4f -> predicted coding SNR %.1f dB; readout %.1f dB (rate %.2f)\n", s,
+                10 * std::log10(snrb), rho, predicted, r.snr_db, r.detection_rate);
+    EXPECT_NEAR(r.snr_db, predicted, 3.5) << "s = " << s;
+  }
+}
+
+}  // namespace
+}  // namespace tagforge::readout
+
+namespace tagforge::readout {
+namespace {
+
+// The error budget of docs/readout.md: the paper's pose with the ideal chain plus one impairment
+// block at a time, then all (run by hand: --gtest_also_run_disabled_tests).
+TEST(ErrorBudget, DISABLED_OneBlockAtATime) {
+  const hardware::Impairments all = iwr1443Impairments();
+  auto with = [&](const char* name) {
+    RadarParams r = idealRadar(radarPreset("ti-iwr1443"));
+    const std::string n = name;
+    if (n == "antenna") r.impairments.antenna = all.antenna;
+    if (n == "receiver") r.impairments.receiver = all.receiver;
+    if (n == "phase_noise") r.impairments.phase_noise = all.phase_noise;
+    if (n == "chirp") r.impairments.chirp = all.chirp;
+    if (n == "channels") r.impairments.channels = all.channels;
+    if (n == "leakage") r.impairments.leakage = all.leakage;
+    if (n == "losses") r.impairments.losses = all.losses;
+    if (n == "tag") r.impairments.tag = all.tag;
+    if (n == "all") r.impairments = all;
+    return r;
+  };
+  for (const char* n : {"none", "antenna", "receiver", "phase_noise", "chirp", "channels", "leakage", "losses", "tag", "all"}) {
+    const TagReadout t = readAt(with(n), 12.6, 45, 0, 16).tags.front();
+    print(n, t);
+  }
 }
 
 }  // namespace
