@@ -5,6 +5,13 @@ find_package(nanoflann REQUIRED)
 
 add_library(tagforge_readout
   radar.cpp
+  hardware/antenna.cpp
+  hardware/phase_noise.cpp
+  hardware/receiver.cpp
+  hardware/impairments.cpp
+  hardware/channels.cpp
+  hardware/tag_as_built.cpp
+  hardware/ground.cpp
   slant/rootmusic.cpp
   slant/range_fft.cpp
   slant/dbscan.cpp
