@@ -12,7 +12,8 @@ add_executable(tagforge
   cmd_report.cpp
   cmd_simulate.cpp
   cmd_fab.cpp
+  cmd_calibrate.cpp
   input.cpp
   limits.cpp)
 tagforge_glue_o1(tagforge)
-target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design tagforge::readout tagforge::report CLI11::CLI11 tagforge::warnings)
+target_link_libraries(tagforge PRIVATE tagforge::geometry tagforge::solid tagforge::em tagforge::design tagforge::readout tagforge::report tagforge::calibrate CLI11::CLI11 tagforge::warnings)

@@ -1,7 +1,8 @@
-// tagforge check DESIGN.json [--requirements REQ.json] [--junit FILE] [--json]
+// tagforge check DESIGN.json [--requirements REQ.json] [--radar PROFILE.json] [--junit FILE] [--json]
 // Runs the design rules (design/rules.h) on a design.json written by `tagforge design`.
 // --requirements replaces the requirements stored in the design.json (requirements JSON as
-// `tagforge design` reads it). Exit codes: 0 every rule passes, 1 a rule fails, 2 bad input.
+// `tagforge design` reads it). --radar replaces the requirements' radar (e.g. a profile written by
+// `tagforge calibrate`). Exit codes: 0 every rule passes, 1 a rule fails, 2 bad input.
 // --json prints {"pass": bool, "rules": [{"id", "pass", "value", "limit", "message"}]} on stdout;
 // the table goes to stderr; --junit writes JUnit XML (one testcase per rule) atomically.
 #include <cstdio>
@@ -18,7 +19,7 @@ namespace tagforge::cli {
 
 Action registerCheck(CLI::App& app) {
   struct Opts {
-    std::string design, requirements, junit;
+    std::string design, requirements, junit, radar;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
@@ -26,6 +27,7 @@ Action registerCheck(CLI::App& app) {
   cmd->add_option("DESIGN", o->design, "design.json written by `tagforge design`")->required();
   cmd->add_option("--requirements", o->requirements,
                   "Requirements JSON to check against (default: the requirements stored in the design)");
+  cmd->add_option("--radar", o->radar, "Radar profile JSON replacing the requirements' radar (e.g. from `tagforge calibrate`)");
   cmd->add_option("--junit", o->junit, "Write JUnit XML (one testcase per rule) to this file");
   cmd->add_flag("--json", o->json, "Print {\"pass\", \"rules\": [...]} as one JSON object on stdout");
   return [o]() {
@@ -37,6 +39,11 @@ Action registerCheck(CLI::App& app) {
     }
     design::CheckInput in = design::loadDesignForCheck(o->design);
     if (!o->requirements.empty()) in.requirements = design::loadRequirements(o->requirements);
+    if (!o->radar.empty()) {
+      const Json rj = loadJsonFile(o->radar);
+      ObjectReader rr(rj, o->radar, "");
+      in.requirements.radar = readout::parseRadar(rr);
+    }
     const std::vector<design::RuleResult> rules = design::checkDesign(in);
     bool pass = true;
     for (const auto& r : rules) pass = pass && r.pass;

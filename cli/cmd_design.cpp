@@ -1,4 +1,5 @@
-// tagforge design REQUIREMENTS.json -o OUTDIR [--json]
+// tagforge design REQUIREMENTS.json -o OUTDIR [--radar PROFILE.json] [--json]
+// --radar replaces the requirements' radar (e.g. a profile written by `tagforge calibrate`).
 // Writes OUTDIR with design::writeDesignFolder (design/output.h lists the files), then report.html
 // (report/report.h) unless --no-report.
 #include <cmath>
@@ -26,7 +27,7 @@ namespace tagforge::cli {
 
 Action registerDesign(CLI::App& app) {
   struct Opts {
-    std::string requirements, outdir;
+    std::string requirements, outdir, radar;
     bool json = false, noReport = false;
   };
   auto o = std::make_shared<Opts>();
@@ -34,13 +35,19 @@ Action registerDesign(CLI::App& app) {
   cmd->add_option("REQUIREMENTS", o->requirements, "Requirements JSON (radar, read region, SNR threshold, payload, limits)")
       ->required();
   cmd->add_option("-o,--output", o->outdir, "Output folder (created; files in it are replaced atomically)")->required();
+  cmd->add_option("--radar", o->radar, "Radar profile JSON replacing the requirements' radar (e.g. from `tagforge calibrate`)");
   cmd->add_flag("--json", o->json, "Print the chosen parameters as one JSON object on stdout");
   cmd->add_flag("--no-report", o->noReport, "Do not write OUTDIR/report.html");
   return [o]() {
     namespace fs = std::filesystem;
     if (fs::exists(o->outdir) && !fs::is_directory(o->outdir))
       throw InputError(o->outdir, "", "exists and is not a folder");
-    const design::Requirements req = design::loadRequirements(o->requirements);
+    design::Requirements req = design::loadRequirements(o->requirements);
+    if (!o->radar.empty()) {
+      const Json rj = loadJsonFile(o->radar);
+      ObjectReader rr(rj, o->radar, "");
+      req.radar = readout::parseRadar(rr);
+    }
     const design::Design d = design::designTag(req);
     const Json dj = design::designJson(d);
     design::writeDesignFolder(d, o->outdir);

@@ -19,6 +19,7 @@ Action registerReadout(CLI::App& app);
 Action registerReport(CLI::App& app);
 Action registerSimulate(CLI::App& app);
 Action registerFab(CLI::App& app);
+Action registerCalibrate(CLI::App& app);
 // A sub-subcommand of `readout` and its action (run when parsed).
 struct SubAction {
   CLI::App* app = nullptr;

@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   actions["report"] = cli::registerReport(app);
   actions["simulate"] = cli::registerSimulate(app);
   actions["fab"] = cli::registerFab(app);
+  actions["calibrate"] = cli::registerCalibrate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -26,3 +26,16 @@ add_library(tagforge_readout
 add_library(tagforge::readout ALIAS tagforge_readout)
 target_link_libraries(tagforge_readout PUBLIC tagforge::core tagforge::geometry tagforge::em Eigen3::Eigen
   PRIVATE tagforge::warnings PkgConfig::FFTW3 PkgConfig::MATIO nanoflann::nanoflann OpenMP::OpenMP_CXX)
+
+# `tagforge calibrate` (readout/calibrate/, docs/calibrate.md): its own target so that Ceres is
+# linked only where the fit is used.
+find_package(Ceres REQUIRED)
+add_library(tagforge_calibrate
+  calibrate/parameters.cpp
+  calibrate/table.cpp
+  calibrate/manifest.cpp
+  calibrate/link_snr.cpp
+  calibrate/slant_mc.cpp
+  calibrate/fit.cpp)
+add_library(tagforge::calibrate ALIAS tagforge_calibrate)
+target_link_libraries(tagforge_calibrate PUBLIC tagforge::readout PRIVATE tagforge::warnings Ceres::ceres)

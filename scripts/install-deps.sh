@@ -17,6 +17,7 @@ PACKAGES=(
   libnanoflann-dev
   libtbb-dev
   libmatio-dev
+  libceres-dev
   pybind11-dev python3-dev python3-numpy
   libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev libomp-14-dev

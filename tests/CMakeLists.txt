@@ -180,3 +180,15 @@ tagforge_add_tests(tagforge_tests_hardening
     hardening/mesh_isolation_test.cpp)
 target_compile_definitions(tagforge_tests_hardening PRIVATE TAGFORGE_CLI="$<TARGET_FILE:tagforge>")
 add_dependencies(tagforge_tests_hardening tagforge)
+
+# ---- [calibrate] tagforge calibrate (readout/calibrate/, docs/calibrate.md) ----
+tagforge_add_tests(tagforge_tests_calibrate
+  LIBS tagforge::calibrate
+  SOURCES
+    readout/calibrate/calibrate_test.cpp)
+tagforge_add_tests(tagforge_tests_calibrate_cli
+  LIBS tagforge::core
+  SOURCES
+    cli/calibrate_cli_test.cpp)
+target_compile_definitions(tagforge_tests_calibrate_cli PRIVATE TAGFORGE_CLI="$<TARGET_FILE:tagforge>")
+add_dependencies(tagforge_tests_calibrate_cli tagforge)
