@@ -1,6 +1,6 @@
 // tagforge calibrate (--table TABLE.json|.csv | --captures MANIFEST.json) --fit LIST -o PROFILE.json
 //   [--radar BASE.json] [--tag SPEC.json] [--snr-metric link_budget|readout] [--frames M] [--seed S]
-//   [--max-iterations 50] [--json]
+//   [--rays-per-lambda 10] [--max-iterations 50] [--json]
 // Fits radar-profile parameters named by JSON pointer (--fit /losses=0dB:0dB:30dB,/noise_figure=15dB)
 // to a measurement table or to captures of a known tag at known poses (readout/calibrate/calibrate.h,
 // docs/calibrate.md) and writes the profile with the fitted values, readable by `readout slant
@@ -27,6 +27,7 @@ Action registerCalibrate(CLI::App& app) {
   struct Opts {
     std::string table, captures, fitList, output, radar, tag, snrMetric;
     int frames = 0, maxIterations = 50;
+    double raysPerLambda = 0.0;
     uint64_t seed = 0;
     bool json = false, seedGiven = false;
   };
@@ -41,6 +42,7 @@ Action registerCalibrate(CLI::App& app) {
   cmd->add_option("--snr-metric", o->snrMetric, "link_budget (per-bit P_r G_p / (N L), default for tables) or readout (coding-peak SNR)");
   cmd->add_option("--frames", o->frames, "Monte-Carlo frames per model evaluation (default 16)")->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", o->seed, "Model noise seed (common random numbers; default 1)")->each([o](const std::string&) { o->seedGiven = true; });
+  cmd->add_option("--rays-per-lambda", o->raysPerLambda, "SBR density for the CR unit (default: the input's model.rays_per_lambda, else 10)")->check(CLI::Range(1.0, 100.0));
   cmd->add_option("--max-iterations", o->maxIterations, "Levenberg-Marquardt iterations (default 50)")->check(CLI::Range(1, 10000));
   cmd->add_flag("--json", o->json, "Print the fit as one JSON object on stdout");
   return [o]() {
@@ -54,6 +56,7 @@ Action registerCalibrate(CLI::App& app) {
     if (!o->snrMetric.empty()) topt.snr_metric = o->snrMetric;
     if (o->frames > 0) topt.frames = o->frames;
     if (o->seedGiven) topt.seed = o->seed;
+    if (o->raysPerLambda > 0) topt.rays_per_lambda = o->raysPerLambda;
     std::optional<Json> cliRadar;
     if (!o->radar.empty()) cliRadar = loadJsonFile(o->radar);
     if (cliRadar) {  // the base profile must parse, with its own file in the messages

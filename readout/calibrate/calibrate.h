@@ -122,6 +122,7 @@ struct TableOptions {
   std::optional<std::string> snr_metric;
   std::optional<int> frames;
   std::optional<uint64_t> seed;
+  std::optional<double> rays_per_lambda;
   Engine engine = Engine::Slant;
   bool engine_given = false;
 };

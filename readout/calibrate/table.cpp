@@ -158,6 +158,7 @@ void readCommon(ObjectReader& r, Dataset& d, const TableOptions& opt) {
   }
   if (opt.frames) d.model.frames = *opt.frames;
   if (opt.seed) d.model.seed = *opt.seed;
+  if (opt.rays_per_lambda) d.model.rays_per_lambda = *opt.rays_per_lambda;
 }
 
 }  // namespace detail
@@ -287,6 +288,7 @@ Dataset loadCsvTable(const std::string& path, const TableOptions& opt) {
   else throw InputError("--snr-metric", "", "expected link_budget (slant) or readout, got \"" + metric + "\"");
   if (opt.frames) d.model.frames = *opt.frames;
   if (opt.seed) d.model.seed = *opt.seed;
+  if (opt.rays_per_lambda) d.model.rays_per_lambda = *opt.rays_per_lambda;
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open the table");
   std::string line;
