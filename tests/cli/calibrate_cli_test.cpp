@@ -18,6 +18,7 @@ using tagforge::Json;
 namespace {
 
 using tagforge::test::RunResult;
+using tagforge::test::runCommand;
 using tagforge::test::slurp;
 
 const std::string kExamples = std::string(TAGFORGE_SOURCE_DIR) + "/examples/";
@@ -137,6 +138,26 @@ TEST_F(CalibrateCli, TableFitIsLeastSquaresAndTheProfileFeedsCheck) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("neg.json: /losses"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(p("d")));
+}
+
+TEST_F(CalibrateCli, MonteCarloFitIsTheSameForAnyThreadCount) {
+  // Common random numbers: every evaluation uses the model's seed; the frames are seeded per frame,
+  // so OMP_NUM_THREADS does not change a bit of the result.
+  const Json t = {{"tag", kTag},
+                  {"radar", {{"preset", "ti-iwr1443"}, {"chirps", 2}}},
+                  {"model", {{"frames", 4}, {"rays_per_lambda", 4}}},
+                  {"measurements", {{{"pose", {8, 45, 0}}, {"frames", 32}, {"azimuth_error", 0.1}, {"elevation_error", 0.2}}}}};
+  std::ofstream(p("t.json")) << t.dump();
+  const std::string args = "calibrate --table " + p("t.json") + " --fit /noise_figure=20dB:5dB:40dB --max-iterations 3 --json -o ";
+  const RunResult a = runCommand("OMP_NUM_THREADS=1 " + std::string(TAGFORGE_CLI), args + p("a.json"), dir_);
+  const RunResult b = runCommand("OMP_NUM_THREADS=2 " + std::string(TAGFORGE_CLI), args + p("b.json"), dir_);
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  Json ja = Json::parse(a.out), jb = Json::parse(b.out);
+  ja.erase("output");
+  jb.erase("output");
+  EXPECT_EQ(ja.dump(), jb.dump());
+  EXPECT_EQ(slurp(p("a.json")), slurp(p("b.json")));
 }
 
 TEST_F(CalibrateCli, BadInputsExit2WithFileAndPlace) {
