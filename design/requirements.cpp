@@ -38,6 +38,13 @@ Requirements parseRequirements(const Json& j, const std::string& file) {
     ObjectReader g = r.object("read_region");
     std::tie(q.region.theta_min, q.region.theta_max) =
         readRange(g, "theta", Quantity::Angle, Bounds{0.0, degToRad(89.0), true, false}, false);
+    // [ux] Bare numbers are degrees: [0.5, 1.0] meant as radians is a 0.5-deg sliver next to the
+    // tag normal, whose bit pitch (MilliSign Eq. 4) runs to metres and whose design then fails far
+    // from this file. Say so here, with the field.
+    if (const Json& t = g.raw("theta"); t[0].is_number() && t[1].is_number() && q.region.theta_max < degToRad(2.0))
+      g.fail("theta", "[" + formatQuantity(q.region.theta_min, Quantity::Angle) + ", " +
+                          formatQuantity(q.region.theta_max, Quantity::Angle) +
+                          "] is within 2 deg of the tag normal: bare numbers are degrees; for radians write the unit (\"0.5 rad\")");
     if (g.has("phi"))
       std::tie(q.region.phi_min, q.region.phi_max) =
           readRange(g, "phi", Quantity::Angle, Bounds::closed(degToRad(-89.0), degToRad(89.0)), true);

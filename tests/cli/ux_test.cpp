@@ -199,6 +199,17 @@ TEST_F(OutputPaths, TrapsSayWhatToDo) {
     "cr": {"a1": "23 mm", "a2": "23 mm", "a3": "69.1 mm", "a2": "24 mm"}, "base": {"thickness": "3 mm", "margin": "3 mm"}})").string();
   before_ = listing();
   expectRefused("mesh " + dup2 + " -o " + d("dup.stl"), dup2, "/cr/a2: duplicate key");
+  // A requirements theta in radians without the unit: the error names the file and the field
+  // (before: an SBR ray-limit error about --rays-per-lambda, a flag `design` does not have).
+  std::string req = tagforge::test::slurp(kSrc + "/examples/requirements_millisign.json");
+  const std::string from = R"("theta": ["30 deg", "60 deg"])";
+  ASSERT_NE(req.find(from), std::string::npos);
+  req.replace(req.find(from), from.size(), R"("theta": [0.5, 1.0])");
+  const std::string reqPath = write("req_rad.json", req).string();
+  before_ = listing();
+  expectRefused("design " + reqPath + " -o " + d("design_out"), reqPath, "/read_region/theta: ");
+  const RunResult rr = run("design " + reqPath + " -o " + d("design_out"));
+  EXPECT_NE(rr.err.find("bare numbers are degrees"), std::string::npos) << rr.err;
   // PO on a corner reflector says it is single bounce.
   const RunResult po = run("rcs " + tri_ + " --freq 10GHz --theta 54.7356 --phi 45 --method po -o " + d("po.csv"));
   ASSERT_EQ(po.code, 0) << po.err;
