@@ -1,11 +1,11 @@
 // tagforge calibrate (--table TABLE.json|.csv | --captures MANIFEST.json) --fit LIST -o PROFILE.json
 //   [--radar BASE.json] [--tag SPEC.json] [--snr-metric link_budget|readout] [--frames M] [--seed S]
-//   [--rays-per-lambda 10] [--max-iterations 50] [--json]
+//   [--engine slant|fsk] [--rays-per-lambda 10] [--max-iterations 50] [--json]
 // Fits radar-profile parameters named by JSON pointer (--fit /losses=0dB:0dB:30dB,/noise_figure=15dB)
 // to a measurement table or to captures of a known tag at known poses (readout/calibrate/calibrate.h,
 // docs/calibrate.md) and writes the profile with the fitted values, readable by `readout slant
 // --radar`, `design --radar` and `check --radar`. The base profile: --radar, else the input's
-// "radar", else {"preset": "ti-iwr1443"}.
+// "radar", else {"preset": "ti-iwr1443"} (fsk, --engine fsk or "engine": "fsk": the scenario's radar).
 // --json prints {"output", "model", "parameters": [{"pointer", "unit", "initial", "value", "sigma",
 // "at_bound", "json"}], "covariance", "correlation", "identifiable", "null_direction"?, "chi2", "dof",
 // "reduced_chi2", "covariance_scaled", "iterations", "evaluations", "converged", "termination",
@@ -25,7 +25,7 @@ namespace tagforge::cli {
 
 Action registerCalibrate(CLI::App& app) {
   struct Opts {
-    std::string table, captures, fitList, output, radar, tag, snrMetric;
+    std::string table, captures, fitList, output, radar, tag, snrMetric, engine;
     int frames = 0, maxIterations = 50;
     double raysPerLambda = 0.0;
     uint64_t seed = 0;
@@ -38,6 +38,7 @@ Action registerCalibrate(CLI::App& app) {
   cmd->add_option("--fit", o->fitList, "Parameters: POINTER[=INIT][:LO:HI[:STEP]],... e.g. /losses=0dB:0dB:30dB")->required();
   cmd->add_option("-o,--output", o->output, "Radar profile JSON to write (the base profile with the fitted values)")->required();
   cmd->add_option("--radar", o->radar, "Base radar profile JSON (default: the input's \"radar\", else {\"preset\": \"ti-iwr1443\"})");
+  cmd->add_option("--engine", o->engine, "slant (default; TI / neutral captures) or fsk (tinyrad profiles, TinyRad captures; --tag is then the scenario)");
   cmd->add_option("--tag", o->tag, "The measured tag's cr_array_tag spec (a CSV table needs it; overrides the input's \"tag\")");
   cmd->add_option("--snr-metric", o->snrMetric, "link_budget (per-bit P_r G_p / (N L), default for tables) or readout (coding-peak SNR)");
   cmd->add_option("--frames", o->frames, "Monte-Carlo frames per model evaluation (default 16)")->check(CLI::Range(1, 100000));
@@ -57,24 +58,35 @@ Action registerCalibrate(CLI::App& app) {
     if (o->frames > 0) topt.frames = o->frames;
     if (o->seedGiven) topt.seed = o->seed;
     if (o->raysPerLambda > 0) topt.rays_per_lambda = o->raysPerLambda;
+    if (!o->engine.empty()) {
+      if (o->engine == "slant") topt.engine = cal::Engine::Slant;
+      else if (o->engine == "fsk") topt.engine = cal::Engine::Fsk;
+      else throw InputError("--engine", "", "expected slant or fsk, got \"" + o->engine + "\"");
+      topt.engine_given = true;
+    }
+    const bool fsk = topt.engine == cal::Engine::Fsk;
     std::optional<Json> cliRadar;
     if (!o->radar.empty()) cliRadar = loadJsonFile(o->radar);
-    if (cliRadar) {  // the base profile must parse, with its own file in the messages
-      ObjectReader rr(*cliRadar, o->radar, "");
-      (void)readout::parseRadar(rr);
-    }
+    // The base profile must parse, with its own file in the messages; the maximum range per engine.
+    auto maxRange = [&](const Json& prof, const std::string& file, bool isFsk) {
+      ObjectReader rr(prof, file, "");
+      if (isFsk) {
+        const double m = readout::parseFskRadar(rr).maxRange();
+        rr.finish();
+        return m;
+      }
+      return readout::parseRadar(rr).maxUnaliasedRange();
+    };
+    if (cliRadar) (void)maxRange(*cliRadar, o->radar, fsk);
     const cal::Dataset d = o->table.empty() ? cal::loadManifest(o->captures, topt, cliRadar) : cal::loadTable(o->table, topt);
+    const bool dfsk = d.engine == cal::Engine::Fsk;
     const Json profile = cliRadar ? *cliRadar : d.radar ? *d.radar : Json{{"preset", "ti-iwr1443"}};
     const std::string profileFile = cliRadar ? o->radar : d.radar ? d.file + ": /radar" : "the ti-iwr1443 preset";
-    readout::RadarParams base;
-    {
-      ObjectReader rr(profile, profileFile, "");
-      base = readout::parseRadar(rr);
-    }
+    const double rmax = maxRange(profile, profileFile, dfsk);
     for (const auto& m : d.rows)
-      if (!m.radar_for && m.pose.r_m >= base.maxUnaliasedRange())
-        throw InputError(m.where, "", "the pose's range " + std::to_string(m.pose.r_m) + " m lies beyond the radar's unaliased range (" +
-                                          std::to_string(base.maxUnaliasedRange()) + " m): no readout there");
+      if (!m.radar_for && m.pose.r_m >= rmax)
+        throw InputError(m.where, "", "the pose's range " + std::to_string(m.pose.r_m) + " m lies beyond the radar's " +
+                                          (dfsk ? "maximum" : "unaliased") + " range (" + std::to_string(rmax) + " m): no readout there");
     const std::vector<cal::FitParameter> params =
         cal::parseFitList(o->fitList, profile, cal::usesMonteCarlo(d) ? cal::kMonteCarloStepFraction : cal::kLinkStepFraction);
     const auto model = cal::makeModel(d, profile);

@@ -36,6 +36,7 @@ add_library(tagforge_calibrate
   calibrate/manifest.cpp
   calibrate/link_snr.cpp
   calibrate/slant_mc.cpp
+  calibrate/fsk_mc.cpp
   calibrate/fit.cpp)
 add_library(tagforge::calibrate ALIAS tagforge_calibrate)
 target_link_libraries(tagforge_calibrate PUBLIC tagforge::readout PRIVATE tagforge::warnings Ceres::ceres)

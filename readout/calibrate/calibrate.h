@@ -23,7 +23,8 @@
 //   slant_mc.cpp  snr_db with snr_metric "readout" (MilliSign's coding-peak SNR), detection_rate,
 //                 range_error, azimuth_error, elevation_error: the slant engine (readSlant) over a
 //                 fixed number of frames with a fixed seed (common random numbers);
-// The fsk engine (tinyrad profiles) is not built yet: docs/calibrate.md, Known gaps.
+//   fsk_mc.cpp    the fsk engine (tinyrad profiles): snr_db (comb SNR), detection_rate, range_error
+//                 from runFskScenario + processInterrogation over M interrogations (common random numbers).
 // Inputs: table.cpp (JSON or CSV table), manifest.cpp (captures of the tag at known poses, measured
 // through the same engine). The fit: fit.cpp (Ceres Levenberg-Marquardt, ceres::Covariance).
 #include <functional>
@@ -147,7 +148,7 @@ class ForwardModel {
 };
 
 // The model for a data set (the base profile sets the processing defaults and the CR models):
-// slant: link budget for SNR rows with snr_metric "link_budget", readSlant for the rest.
+// slant: link budget for SNR rows with snr_metric "link_budget", readSlant for the rest; fsk: fsk_mc.cpp.
 std::unique_ptr<ForwardModel> makeModel(const Dataset& d, const Json& base_profile);
 
 // link_snr.cpp
@@ -170,6 +171,22 @@ TagReadout runSlantAt(const RadarParams& radar, const SlantTagContext& ctx, cons
                       const std::function<IfCube(int)>& source);
 // The observables of a readout, in the order of `obs` (finite stand-ins when never decoded).
 std::vector<double> slantObservables(const TagReadout& t, const std::vector<Observation>& obs, double range_bin_m);
+
+// fsk_mc.cpp
+std::unique_ptr<ForwardModel> makeFskModel(const Dataset& d);
+FskRadar parseFskProfile(const Json& profile);
+// The data set's scenario with the profile as its radar and the tag at the pose's range.
+Json fskScenarioAt(const Dataset& d, const Json& profile, const Pose& pose);
+struct FskMeasured {
+  std::vector<double> snr_db;      // per interrogation
+  std::vector<double> abs_errors;  // |range - truth| of the detected ones
+  int detected = 0, trials = 0;
+};
+// The tag's comb SNR, detection and range error over `trials` interrogations: synthesized with
+// `seed`, or from `source` (a capture).
+FskMeasured measureFsk(const FskScenario& sc, int trials, uint64_t seed,
+                       const std::function<std::vector<std::vector<cd>>(int)>& source);
+std::vector<double> fskObservables(const FskMeasured& m, const std::vector<Observation>& obs, double range_bin_m);
 
 // ---- fit.cpp
 struct ParameterResult {

@@ -83,7 +83,7 @@ class MeasurementCost : public ceres::CostFunction {
 }  // namespace
 
 std::unique_ptr<ForwardModel> makeModel(const Dataset& d, const Json& base_profile) {
-  TF_CHECK(d.engine == Engine::Slant);  // the loaders refuse fsk (docs/calibrate.md, Known gaps)
+  if (d.engine == Engine::Fsk) return makeFskModel(d);
   return makeSlantModel(d, parseSlantProfile(base_profile));
 }
 

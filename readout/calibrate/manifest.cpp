@@ -2,7 +2,7 @@
 //
 // | key (manifest JSON)      | unit | default        | valid range / meaning |
 // |--------------------------|------|----------------|-----------------------|
-// | engine                   | -    | "slant"        | "slant" (TI DCA1000 + .cfg, neutral .npy) |
+// | engine                   | -    | "slant"        | "slant" (TI DCA1000 + .cfg, neutral .npy) or "fsk" (EVAL-TINYRAD MAT-files; "scenario" instead of "tag", poses [r]) |
 // | tag                      | -    | required       | the cr_array_tag spec captured (object or file) |
 // | radar                    | -    | ti-iwr1443     | the profile the captures are read with (--radar wins) |
 // | metrics                  | -    | ["snr_db"]     | any of snr_db, detection_rate, range_error, azimuth_error, elevation_error |
@@ -56,6 +56,69 @@ RadarParams neutralTiming(const RadarParams& profile, const RadarParams& cap) {
   return p;
 }
 
+const Json& capturesArray(ObjectReader& r) {
+  const Json& caps = r.raw("captures");
+  if (!caps.is_array() || caps.empty()) r.fail("captures", "expected a non-empty array of captures");
+  return caps;
+}
+
+// captures[i].file, relative to the manifest's folder; it must exist.
+fs::path captureFile(ObjectReader& c, const fs::path& dir) {
+  fs::path file(c.string("file"));
+  if (file.is_relative()) file = dir / file;
+  if (!fs::exists(file)) c.fail("file", "the capture \"" + file.string() + "\" does not exist");
+  return file;
+}
+
+// fsk: EVAL-TINYRAD MAT-files of the scenario's tag at known ranges (docs/readout-capture.md).
+void loadFskCaptures(ObjectReader& r, Dataset& d, const std::vector<Observable>& metrics, const Json& base) {
+  const std::string& path = d.file;
+  for (Observable k : metrics)
+    if (k == Observable::AzimuthError || k == Observable::ElevationError)
+      r.fail("metrics", "the fsk calibration fits range measurements (snr_db, detection_rate, range_error)");
+  const Json& caps = capturesArray(r);
+  const fs::path dir = fs::path(path).parent_path();
+  for (size_t i = 0; i < caps.size(); ++i) {
+    const std::string ptr = jsonPointerChild("/captures", i);
+    ObjectReader c(caps[i], path, ptr);
+    const fs::path file = captureFile(c, dir);
+    const std::string fmt = c.string("format", "tinyrad");
+    if (fmt != "tinyrad") c.fail("format", "the fsk calibration reads EVAL-TINYRAD MAT-files (\"tinyrad\")");
+    Measurement row;
+    row.where = path + ": " + ptr;
+    detail::readPose(c, row.pose, true);
+    c.finish();
+    const FskScenario sc = parseFskScenario(fskScenarioAt(d, base, row.pose), d.tag_file);
+    if (row.pose.r_m >= sc.radars[0].maxRange())
+      throw InputError(path, jsonPointerChild(c.pointer("pose"), size_t(0)),
+                       "the pose lies beyond the radar's maximum range (" + std::to_string(sc.radars[0].maxRange()) + " m)");
+    const auto cube = std::make_shared<CaptureCube>(readTinyradCapture(file.string(), sc.radars[0]));
+    const FskMeasured m = measureFsk(sc, cube->frames, d.model.seed, [cube](int t) { return fskInterrogation(*cube, t); });
+    const int n = cube->frames, M = d.model.frames;
+    const double bin = kSpeedOfLight / (2.0 * sc.radars[0].bandwidth_hz);
+    for (Observable k : metrics) {
+      Observation o;
+      o.kind = k;
+      o.where = path + ": " + ptr + " (" + observableName(k) + " measured from " + file.filename().string() + ")";
+      o.value = fskObservables(m, {o}, bin)[0];
+      if (k == Observable::Snr) {
+        double mean = o.value, var = 0;
+        for (double s : m.snr_db) var += (s - mean) * (s - mean) / std::max(double(m.snr_db.size()) - 1.0, 1.0);
+        if (n < 2) throw InputError(path, ptr, "an SNR uncertainty needs >= 2 interrogations in the capture");
+        o.sigma = std::sqrt(var * (1.0 / n + 1.0 / M));
+        if (!(o.sigma > 0)) o.sigma = 0.01;
+      } else if (k == Observable::DetectionRate) {
+        o.sigma = detail::detectionSigma(o.value, n, M);
+      } else {
+        if (m.detected < 2) throw InputError(path, ptr, "the tag is detected in fewer than 2 interrogations of the capture: no error to fit");
+        o.sigma = detail::meanAbsErrorSigma(o.value, m.detected, M);
+      }
+      row.obs.push_back(o);
+    }
+    d.rows.push_back(std::move(row));
+  }
+}
+
 }  // namespace
 
 Dataset loadManifest(const std::string& path, const TableOptions& opt, const std::optional<Json>& cli_radar) {
@@ -65,7 +128,6 @@ Dataset loadManifest(const std::string& path, const TableOptions& opt, const std
   Dataset d;
   d.file = path;
   detail::readCommon(r, d, opt);
-  if (d.engine != Engine::Slant) r.fail("engine", "captures are read for the slant engine (TI DCA1000, neutral); fsk captures: a table for now");
   if (r.has("snr_metric") && d.snr_metric != SnrMetric::Readout)
     r.fail("snr_metric", "a capture's SNR is the readout's coding-peak SNR: \"readout\"");
   d.snr_metric = SnrMetric::Readout;
@@ -86,20 +148,22 @@ Dataset loadManifest(const std::string& path, const TableOptions& opt, const std
       else throw InputError(path, ptr, "unknown metric \"" + s + "\"; known: snr_db, detection_rate, range_error, azimuth_error, elevation_error");
     }
   }
+  if (d.engine == Engine::Fsk) {
+    loadFskCaptures(r, d, metrics, cli_radar ? *cli_radar : *d.radar);
+    r.finish();
+    return d;
+  }
   const Json base = cli_radar ? *cli_radar : d.radar ? *d.radar : Json{{"preset", "ti-iwr1443"}};
   const RadarParams baseRadar = parseSlantProfile(base);
   const SlantTagContext ctx = makeSlantContext(d, baseRadar);
   int ones = 0;
   for (char c : ctx.tag.bits) ones += c == '1';
-  const Json& caps = r.raw("captures");
-  if (!caps.is_array() || caps.empty()) r.fail("captures", "expected a non-empty array of captures");
+  const Json& caps = capturesArray(r);
   const fs::path dir = fs::path(path).parent_path();
   for (size_t i = 0; i < caps.size(); ++i) {
     const std::string ptr = jsonPointerChild("/captures", i);
     ObjectReader c(caps[i], path, ptr);
-    fs::path file(c.string("file"));
-    if (file.is_relative()) file = dir / file;
-    if (!fs::exists(file)) c.fail("file", "the capture \"" + file.string() + "\" does not exist");
+    const fs::path file = captureFile(c, dir);
     const std::string ext = file.extension().string();
     const std::string fmt = c.string("format", ext == ".npy" ? "neutral" : "ti");
     fs::path config = c.has("config") ? fs::path(c.string("config"))

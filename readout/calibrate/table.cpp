@@ -83,8 +83,27 @@ Json loadObjectOrFile(const Json& v, const std::string& file, const std::string&
   return loadJsonFile(p.string());
 }
 
-void readPose(ObjectReader& m, Pose& pose) {
+void checkFskScenario(Dataset& d) {
+  const Json& s = d.tag_spec;
+  const FskScenario sc = parseFskScenario(s, d.tag_file);  // the engine's own checks first
+  if (sc.radars.size() != 1) throw InputError(d.tag_file, "/radars", "calibration measures one radar: the scenario has " + std::to_string(sc.radars.size()));
+  if (sc.tags.size() != 1) throw InputError(d.tag_file, "/tags", "calibration measures one known tag: the scenario has " + std::to_string(sc.tags.size()));
+  if (!s.contains("tags")) throw InputError(d.tag_file, "/tags", "give the one tag as \"tags\": [{...}] (not a tag_grid)");
+  if (!d.radar) {
+    if (s.contains("radar")) d.radar = s["radar"];
+    else if (s.contains("radars")) d.radar = s["radars"][0];
+    else d.radar = Json{{"preset", "tinyrad"}};
+  }
+}
+
+void readPose(ObjectReader& m, Pose& pose, bool range_only) {
   const Json& p = m.raw("pose");
+  if (range_only) {
+    if (!p.is_array() || p.size() != 1) m.fail("pose", "expected [range] (m; the tag on the radar's boresight)");
+    pose.r_m = ObjectReader::quantityValue(p[0], Quantity::Length, m.file(), jsonPointerChild(m.pointer("pose"), size_t(0)));
+    checkPose(pose, m.file(), m.pointer("pose"));
+    return;
+  }
   if (!p.is_array() || p.size() != 3) m.fail("pose", "expected [range, theta, phi] (m, deg, deg; units allowed)");
   const Quantity q[3] = {Quantity::Length, Quantity::Angle, Quantity::Angle};
   double v[3];
@@ -105,9 +124,7 @@ void readCommon(ObjectReader& r, Dataset& d, const TableOptions& opt) {
   const std::string engine = r.string("engine", opt.engine == Engine::Fsk ? "fsk" : "slant");
   if (engine == "slant") d.engine = Engine::Slant;
   else if (engine == "fsk") d.engine = Engine::Fsk;
-  else r.fail("engine", "expected \"slant\", got \"" + engine + "\"");
-  if (d.engine == Engine::Fsk)
-    r.fail("engine", "the fsk engine's calibration is not built yet (docs/calibrate.md, Known gaps); \"slant\" only");
+  else r.fail("engine", "expected \"slant\" or \"fsk\", got \"" + engine + "\"");
   if (opt.engine_given && d.engine != opt.engine) r.fail("engine", "the file says \"" + engine + "\", the command line the other engine");
   const char* tagKey = d.engine == Engine::Fsk ? "scenario" : "tag";
   if (!opt.tag.empty()) {
@@ -124,6 +141,7 @@ void readCommon(ObjectReader& r, Dataset& d, const TableOptions& opt) {
     std::string from;
     d.radar = loadObjectOrFile(r.raw("radar"), d.file, r.pointer("radar"), &from);
   }
+  if (d.engine == Engine::Fsk) checkFskScenario(d);
   std::string metric = r.string("snr_metric", "");
   if (opt.snr_metric) metric = *opt.snr_metric;
   if (metric.empty()) metric = d.engine == Engine::Fsk ? "readout" : "link_budget";
@@ -224,7 +242,7 @@ Dataset loadJsonTable(const std::string& path, const TableOptions& opt) {
     ObjectReader m(arr[i], path, ptr);
     Measurement row;
     row.where = path + ": " + ptr;
-    readPose(m, row.pose);
+    readPose(m, row.pose, d.engine == Engine::Fsk);
     checkPose(row.pose, path, m.pointer("pose"));
     std::optional<int> frames;
     if (m.has("frames")) frames = static_cast<int>(m.integer("frames", Bounds::closed(1, 1e6)));
@@ -234,6 +252,7 @@ Dataset loadJsonTable(const std::string& path, const TableOptions& opt) {
         continue;
       }
       const bool angle = k.q == Quantity::Angle;
+      if (angle && d.engine == Engine::Fsk) m.fail(k.name, "the fsk calibration fits range measurements (snr_db, detection_rate, range_error)");
       double v = m.quantity(k.name, k.q);
       if (angle) v = radToDeg(v);
       checkValue(k.kind, v, path, m.pointer(k.name));
@@ -282,6 +301,7 @@ Dataset loadCsvTable(const std::string& path, const TableOptions& opt) {
                                                           : "a CSV table needs the measured tag: --tag SPEC.json");
   d.tag_spec = loadJsonFile(opt.tag);
   d.tag_file = opt.tag;
+  if (d.engine == Engine::Fsk) checkFskScenario(d);
   const std::string metric = opt.snr_metric.value_or(d.engine == Engine::Fsk ? "readout" : "link_budget");
   if (metric == "link_budget" && d.engine == Engine::Slant) d.snr_metric = SnrMetric::LinkBudget;
   else if (metric == "readout") d.snr_metric = SnrMetric::Readout;
@@ -360,6 +380,7 @@ Dataset loadCsvTable(const std::string& path, const TableOptions& opt) {
         continue;
       }
       if (k.q == Quantity::Angle) {
+        if (d.engine == Engine::Fsk) throw InputError(path, where(k.name), "the fsk calibration fits range measurements (snr_db, detection_rate, range_error)");
         *v = radToDeg(*v);
         if (s) *s = radToDeg(*s);
       }

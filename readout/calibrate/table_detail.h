@@ -12,7 +12,10 @@ double detectionSigma(double p, int n, int model_frames);
 double meanAbsErrorSigma(double e, int n, int model_frames);
 void checkPose(const Pose& p, const std::string& file, const std::string& where);
 // "pose": [r, theta, phi] and the optional "boresight_offset": [e, h] of a measurement or capture.
-void readPose(ObjectReader& m, Pose& pose);
+// range_only (fsk): "pose": [r], the tag on the radar's boresight.
+void readPose(ObjectReader& m, Pose& pose, bool range_only = false);
+// The fsk data set's scenario: one radar, one tag; the base profile from its radar.
+void checkFskScenario(Dataset& d);
 // An object given inline or as a file name relative to `file`.
 Json loadObjectOrFile(const Json& v, const std::string& file, const std::string& pointer, std::string* from);
 // engine, tag / scenario, radar, snr_metric, model.

@@ -140,6 +140,46 @@ TEST_F(CalibrateCli, TableFitIsLeastSquaresAndTheProfileFeedsCheck) {
   EXPECT_FALSE(fs::exists(p("d")));
 }
 
+TEST_F(CalibrateCli, RecoversTheNoiseFigureFromSimulatedTinyradCaptures) {
+  // The fsk engine: one ideal tag (-10 dBsm) at 4 and 8 m, the tinyrad preset with a 30 dB noise
+  // figure (preset 12 dB), 6 interrogations per EVAL-TINYRAD MAT-file.
+  const std::string tag = R"("tags": [{"fm": "134.2 kHz", "position": [0, 0, "5 m"], "rcs": "-10 dBsm"}])";
+  for (int r : {4, 8}) {
+    std::ofstream(p("truth" + std::to_string(r) + ".json"))
+        << R"({"radar": {"preset": "tinyrad", "noise_figure": "30 dB"}, "tags": [{"fm": "134.2 kHz", "position": [0, 0, ")" << r
+        << R"( m"], "rcs": "-10 dBsm"}]})";
+    const RunResult s = run("simulate " + p("truth" + std::to_string(r) + ".json") + " --frames 6 --seed " + std::to_string(300 + r) +
+                            " --write-capture " + p("f" + std::to_string(r) + ".mat") + " -q");
+    ASSERT_EQ(s.code, 0) << s.err;
+  }
+  std::ofstream(p("scenario.json")) << "{\"radar\": {\"preset\": \"tinyrad\"}, " << tag << "}";
+  const Json manifest = {{"engine", "fsk"},
+                         {"scenario", "scenario.json"},
+                         {"metrics", {"snr_db", "range_error"}},
+                         {"model", {{"frames", 8}}},
+                         {"captures", {{{"file", "f4.mat"}, {"pose", {4}}}, {{"file", "f8.mat"}, {"pose", {8}}}}}};
+  std::ofstream(p("m.json")) << manifest.dump(1);
+  const Json j = runJson("calibrate --captures " + p("m.json") + " --fit /noise_figure=20dB:5dB:45dB -o " + p("fitted.json") + " --json");
+  ASSERT_TRUE(j.is_object());
+  const double nf = j["parameters"][0]["value"].get<double>(), sigma = j["parameters"][0]["sigma"].get<double>();
+  // Analytic sensitivity: the comb SNR falls 1 dB per dB of noise figure (noise power per bin), so
+  // the SNR rows alone give sigma_F = 1 / sqrt(sum 1 / sigma_i^2); the range errors add little.
+  double info = 0;
+  for (const auto& r : j["residuals"])
+    if (r["kind"] == "snr_db") info += 1.0 / std::pow(r["sigma"].get<double>(), 2);
+  const double sigmaSnr = 1.0 / std::sqrt(info);
+  std::printf("fsk noise figure %.3f +- %.3f dB (truth 30 dB; SNR-only analytic sigma %.3f dB), chi2 %.2f / %d\n", nf, sigma, sigmaSnr,
+              j["chi2"].get<double>(), j["dof"].get<int>());
+  EXPECT_NEAR(nf, 30.0, 3.0 * sigma);
+  EXPECT_LE(sigma, sigmaSnr * 1.02);
+  EXPECT_GE(sigma, sigmaSnr * 0.7);
+  // The profile is the scenario's radar with the fitted value: readout fsk reads it in a scenario.
+  const Json prof = tagforge::loadJsonFile(p("fitted.json"));
+  EXPECT_EQ(prof["preset"], "tinyrad");
+  std::ofstream(p("use.json")) << "{\"radar\": " << prof.dump() << ", " << tag << "}";
+  EXPECT_EQ(run("readout fsk " + p("use.json")).code, 0);
+}
+
 TEST_F(CalibrateCli, MonteCarloFitIsTheSameForAnyThreadCount) {
   // Common random numbers: every evaluation uses the model's seed; the frames are seeded per frame,
   // so OMP_NUM_THREADS does not change a bit of the result.

@@ -258,6 +258,33 @@ TEST_F(CalibrateTest, CsvTableEqualsTheJsonTable) {
   EXPECT_NEAR(r.params[0].value, 6.0, 1e-4);  // noise-free: exact up to the CSV's 6 decimals
 }
 
+TEST_F(CalibrateTest, FskTableRecoversTheNoiseFigureFromTheCombSnr) {
+  // The "measurements": the fsk engine itself with a 26 dB noise figure and other noise (seed 9),
+  // rounded; the fit runs with the model's seed 1. The comb SNR falls 1 dB per dB of noise figure,
+  // so sigma_F = 0.3 / sqrt(3) for three rows of sigma 0.3 dB.
+  write("scenario.json", R"({"radar": {"preset": "tinyrad"}, "tags": [{"fm": "134.2 kHz", "position": [0, 0, 5], "rcs": "-10 dBsm"}]})");
+  const Json truthProfile = {{"preset", "tinyrad"}, {"noise_figure", "26 dB"}};
+  Json rows = Json::array();
+  for (double r : {3.0, 6.0, 9.0}) rows.push_back({{"pose", {r}}, {"snr_db", 0.0}, {"snr_sigma_db", 0.3}});
+  write("t.json", Json{{"engine", "fsk"}, {"scenario", "scenario.json"}, {"model", {{"frames", 6}, {"seed", 9}}}, {"measurements", rows}}.dump());
+  Dataset truth = loadTable((dir_ / "t.json").string(), {});
+  const auto tm = makeModel(truth, truthProfile);
+  for (size_t i = 0; i < rows.size(); ++i) rows[i]["snr_db"] = std::round(tm->predict(truthProfile, truth.rows[i])[0] * 100) / 100;
+  write("t.json", Json{{"engine", "fsk"}, {"scenario", "scenario.json"}, {"model", {{"frames", 6}}}, {"measurements", rows}}.dump());
+  const Dataset d = loadTable((dir_ / "t.json").string(), {});
+  ASSERT_TRUE(d.radar.has_value());
+  const Json base = *d.radar;
+  const auto model = makeModel(d, base);
+  const FitResult r = fit(d, *model, base, parseFitList("/noise_figure=12dB:5dB:45dB", base, kMonteCarloStepFraction));
+  std::printf("fsk table: noise figure %.3f +- %.3f dB (truth 26), chi2 %.2f / %d\n", r.params[0].value, r.params[0].sigma, r.chi2, r.dof);
+  EXPECT_NEAR(r.params[0].sigma, 0.3 / std::sqrt(3.0), 0.05 * 0.3 / std::sqrt(3.0));
+  EXPECT_NEAR(r.params[0].value, 26.0, 3.0 * r.params[0].sigma);
+  // Angle errors are not an fsk observable here.
+  rows[0]["azimuth_error"] = 0.1;
+  write("t.json", Json{{"engine", "fsk"}, {"scenario", "scenario.json"}, {"measurements", rows}}.dump());
+  EXPECT_THROW(loadTable((dir_ / "t.json").string(), {}), InputError);
+}
+
 void expectBad(const std::string& path, const TableOptions& o, const std::string& where) {
   try {
     loadTable(path, o);
@@ -284,7 +311,8 @@ TEST_F(CalibrateTest, BadTablesNameTheFileAndThePlace) {
   expectBad(j(Json::array({{{"pose", {5, 45, 0}}, {"range_error", "3 mm"}}})), none, "/measurements/0/range_error");
   expectBad(write("bad.json", Json{{"tag", kTag}, {"measurements", Json::array()}}.dump()).string(), none, "/measurements");
   expectBad(write("bad.json", Json{{"measurements", Json::array({{{"pose", {5, 45, 0}}, {"snr_db", 3}}})}}.dump()).string(), none, "/tag");
-  expectBad(write("bad.json", Json{{"tag", kTag}, {"engine", "fsk"}, {"measurements", Json::array()}}.dump()).string(), none, "/engine");
+  expectBad(write("bad.json", Json{{"tag", kTag}, {"engine", "sar"}, {"measurements", Json::array()}}.dump()).string(), none, "/engine");
+  expectBad(write("bad.json", Json{{"tag", kTag}, {"engine", "fsk"}, {"measurements", Json::array()}}.dump()).string(), none, "/scenario");
   TableOptions o;
   o.tag = kTag;
   expectBad(write("bad.csv", "range,theta,phi,snr\n5,45,0,3\n").string(), o, "line 1, column 4");
