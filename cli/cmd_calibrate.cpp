@@ -64,7 +64,13 @@ Action registerCalibrate(CLI::App& app) {
       else throw InputError("--engine", "", "expected slant or fsk, got \"" + o->engine + "\"");
       topt.engine_given = true;
     }
-    const bool fsk = topt.engine == cal::Engine::Fsk;
+    // The engine of a JSON input (for checking --radar with the right parser before the data set loads).
+    bool fsk = topt.engine == cal::Engine::Fsk;
+    const std::string input = o->table.empty() ? o->captures : o->table;
+    if (!topt.engine_given && fs::path(input).extension() == ".json" && fs::exists(input)) {
+      const Json in = loadJsonFile(input);
+      fsk = in.is_object() && in.contains("engine") && in["engine"] == "fsk";
+    }
     std::optional<Json> cliRadar;
     if (!o->radar.empty()) cliRadar = loadJsonFile(o->radar);
     // The base profile must parse, with its own file in the messages; the maximum range per engine.
