@@ -25,7 +25,6 @@ namespace tagforge::readout::calibrate {
 namespace {
 
 struct Shared {
-  const Dataset& d;
   const ForwardModel& model;
   const Json& profile;
   const std::vector<FitParameter>& params;
@@ -90,7 +89,7 @@ std::unique_ptr<ForwardModel> makeModel(const Dataset& d, const Json& base_profi
 FitResult fit(const Dataset& d, const ForwardModel& model, const Json& profile, const std::vector<FitParameter>& params,
               const FitOptions& opt) {
   const size_t p = params.size();
-  Shared shared{d, model, profile, params};
+  Shared shared{model, profile, params};
   std::vector<double> x(p);
   for (size_t j = 0; j < p; ++j) x[j] = params[j].initial;
   // The start must parse (a bad --fit value or unit is the user's, exit 2).

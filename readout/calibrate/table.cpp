@@ -2,7 +2,8 @@
 //
 // | key (JSON measurement / CSV column) | unit | default | valid range | meaning |
 // |---|---|---|---|---|
-// | pose [r, theta, phi] / range, theta, phi | m, deg, deg | required | r in (0, 10 km], theta [0, 180] | radar position in the tag frame |
+// | pose [r, theta, phi] / range, theta, phi | m, deg, deg | required | r in (0, 10 km], theta [0, 180] | radar position in the tag frame (fsk: [r], the tag on the boresight) |
+// | engine, tag / scenario, radar, snr_metric, model | - | "slant" | see docs/calibrate.md | the data set (readCommon) |
 // | boresight_offset [e, h] / offset_e, offset_h | deg | [0, 0] | |.| <= 90 | radar boresight turned off the tag |
 // | snr_db, snr_sigma_db | dB | - | finite; sigma > 0 | measured SNR (snr_metric says which) |
 // | detection_rate, frames | -, count | - | [0, 1]; frames 1..1e6 | frames decoded / frames |
