@@ -25,7 +25,6 @@ namespace tagforge::readout::calibrate {
 namespace {
 
 struct Shared {
-  const Dataset& d;
   const ForwardModel& model;
   const Json& profile;
   const std::vector<FitParameter>& params;
@@ -83,14 +82,14 @@ class MeasurementCost : public ceres::CostFunction {
 }  // namespace
 
 std::unique_ptr<ForwardModel> makeModel(const Dataset& d, const Json& base_profile) {
-  TF_CHECK(d.engine == Engine::Slant);  // the loaders refuse fsk (docs/calibrate.md, Known gaps)
+  if (d.engine == Engine::Fsk) return makeFskModel(d);
   return makeSlantModel(d, parseSlantProfile(base_profile));
 }
 
 FitResult fit(const Dataset& d, const ForwardModel& model, const Json& profile, const std::vector<FitParameter>& params,
               const FitOptions& opt) {
   const size_t p = params.size();
-  Shared shared{d, model, profile, params};
+  Shared shared{model, profile, params};
   std::vector<double> x(p);
   for (size_t j = 0; j < p; ++j) x[j] = params[j].initial;
   // The start must parse (a bad --fit value or unit is the user's, exit 2).
