@@ -144,3 +144,33 @@ TEST(IqImbalance, ImageRejectionMatchesCotSquaredAndATone) {
 
 }  // namespace
 }  // namespace tagforge::readout::hardware
+
+#include "readout/hardware/ground.h"
+
+namespace tagforge::readout::hardware {
+namespace {
+
+TEST(Ground, FresnelLimitsPecNormalIncidenceAndBrewster) {
+  const double f = 79e9;
+  const Surface metal = surface("metal");
+  EXPECT_NEAR(std::abs(specularReflection(metal, 0.3, false, f) + 1.0), 0.0, 1e-12) << "PEC, H: -1";
+  EXPECT_NEAR(std::abs(specularReflection(metal, 0.3, true, f) - 1.0), 0.0, 1e-12) << "PEC, V: +1";
+  Surface flat{"x", -15.0, {2.5, 0.0}, false, 0.0};
+  // Normal incidence: Gamma_H = (1 - sqrt eps) / (1 + sqrt eps), Gamma_V = -Gamma_H.
+  const double g0 = (1.0 - std::sqrt(2.5)) / (1.0 + std::sqrt(2.5));
+  EXPECT_NEAR(specularReflection(flat, kPi / 2, false, f).real(), g0, 1e-12);
+  EXPECT_NEAR(specularReflection(flat, kPi / 2, true, f).real(), -g0, 1e-12);
+  // Brewster (grazing) angle of a lossless dielectric: tan psi_B = 1 / sqrt(eps), Gamma_V = 0.
+  EXPECT_NEAR(std::abs(specularReflection(flat, std::atan(1.0 / std::sqrt(2.5)), true, f)), 0.0, 1e-12);
+  // Ament: a 1 mm rms surface at psi = 45 deg keeps exp(-2 (k h sin psi)^2) of the flat value.
+  Surface rough = flat;
+  rough.rms_height_m = 1e-3;
+  const double k = 2 * kPi * f / kSpeedOfLight;
+  EXPECT_PRED_FORMAT3(nearRel, std::abs(specularReflection(rough, kPi / 4, false, f)),
+                      std::abs(specularReflection(flat, kPi / 4, false, f)) * std::exp(-2.0 * std::pow(k * 1e-3 * std::sqrt(0.5), 2)),
+                      1e-12);
+  EXPECT_THROW(surface("lava"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tagforge::readout::hardware

@@ -109,24 +109,26 @@ TEST(CalibratedPreset, AccuracyAtThePapersPose) {
 }
 
 // MilliSign 7.3.2 / Fig. 11e: detection >= 0.9 at 10 m, < 0.9 at 15 m at (45, 0), (60, 0); < 0.9
-// at 15 m at (45, 15).
-TEST(CalibratedPreset, DetectionRateAgainstDistance) {
+// at 15 m at (45, 15). One test per look angle (16 frames each, ~10 s).
+void detectionAt(double th, double ph) {
   const RadarParams radar = radarPreset("ti-iwr1443");
   const int frames = 16;
-  for (auto [th, ph] : {std::pair{45.0, 0.0}, std::pair{60.0, 0.0}, std::pair{45.0, 15.0}}) {
-    const TagReadout near10 = readAt(radar, 10.0, th, ph, frames).tags.front();
-    const TagReadout far15 = readAt(radar, 15.0, th, ph, frames).tags.front();
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "(10 m, %.0f, %.0f)", th, ph);
-    print(buf, near10);
-    std::snprintf(buf, sizeof buf, "(15 m, %.0f, %.0f)", th, ph);
-    print(buf, far15);
-    if (ph == 0.0) {
-      EXPECT_GE(near10.detection_rate, 0.9) << "theta " << th << " (measured: >= 0.9)";
-    }
-    EXPECT_LT(far15.detection_rate, 0.9) << "theta " << th << " phi " << ph << " (measured: < 0.9)";
+  const TagReadout near10 = readAt(radar, 10.0, th, ph, frames).tags.front();
+  const TagReadout far15 = readAt(radar, 15.0, th, ph, frames).tags.front();
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(10 m, %.0f, %.0f)", th, ph);
+  print(buf, near10);
+  std::snprintf(buf, sizeof buf, "(15 m, %.0f, %.0f)", th, ph);
+  print(buf, far15);
+  if (ph == 0.0) {
+    EXPECT_GE(near10.detection_rate, 0.9) << "theta " << th << " (measured: >= 0.9)";
   }
+  EXPECT_LT(far15.detection_rate, 0.9) << "theta " << th << " phi " << ph << " (measured: < 0.9)";
 }
+
+TEST(CalibratedPreset, DetectionRateAgainstDistanceAt45_0) { detectionAt(45.0, 0.0); }
+TEST(CalibratedPreset, DetectionRateAgainstDistanceAt60_0) { detectionAt(60.0, 0.0); }
+TEST(CalibratedPreset, DetectionRateAgainstDistanceAt45_15) { detectionAt(45.0, 15.0); }
 
 // No reads from behind or below the tag plane (the --direct-sbr model does not read there either).
 TEST(CalibratedPreset, NothingFromBehindOrBelowTheTagPlane) {
@@ -295,6 +297,60 @@ TEST(ErrorBudget, DISABLED_OneBlockAtATime) {
   for (const char* n : {"none", "antenna", "receiver", "phase_noise", "chirp", "channels", "leakage", "losses", "tag", "all"}) {
     const TagReadout t = readAt(with(n), 12.6, 45, 0, 16).tags.front();
     print(n, t);
+  }
+}
+
+}  // namespace
+}  // namespace tagforge::readout
+
+namespace tagforge::readout {
+namespace {
+
+// Ground bounce: a tag lying on the ground has none (the image radar is below its plane, the
+// base blocks); a vertical tag facing the radar over metal gets one image per CR, at the CR's
+// mirror position, |s'| = |s_CR(toward the image radar)| (|Gamma| = 1).
+TEST(GroundBounce, ImagesOnlyWhereTheTagCanSeeTheImageRadar) {
+  RadarParams radar = radarPreset("ti-iwr1443");
+  Scene flat = tagScene();
+  GroundClutter g;
+  g.surface = "metal";
+  g.gamma = groundGamma("metal");
+  g.extent = 0.5;
+  g.cell = 0.25;
+  flat.ground = g;
+  const RadarPose pose = radarPoseAt(10.0, 45 * kDeg, 0.0, sceneLookAt(flat));
+  auto images = [](const std::vector<Scatterer>& sc) {
+    int n = 0;
+    for (const auto& s : sc) n += s.row == -2 ? 1 : 0;
+    return n;
+  };
+  EXPECT_EQ(images(sceneScatterers(flat, pose, radar.center_freq_hz, &radar.impairments)), 0);
+  // Vertical tag: normal +x (toward the radar at phi = 0), 1 m above the ground.
+  Scene vert = flat;
+  vert.tags[0].worldFromTag = Eigen::Translation3d(0, 0, 1.0) * Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY());
+  const RadarPose pv = radarPoseAt(10.0, 80 * kDeg, 0.0, sceneLookAt(vert));
+  const auto sc = sceneScatterers(vert, pv, radar.center_freq_hz, &radar.impairments);
+  std::printf("  vertical tag over metal: %d image scatterers of %zu\n", images(sc), sc.size());
+  EXPECT_GT(images(sc), 0);
+  for (const auto& s : sc)
+    if (s.row == -2) EXPECT_LT(s.position.z(), 0.0) << "images lie below the ground plane";
+  radar.impairments.ground.enabled = false;
+  EXPECT_EQ(images(sceneScatterers(vert, pv, radar.center_freq_hz, &radar.impairments)), 0);
+}
+
+// The --direct-sbr model (the whole tag mesh by SBR) does not read from below the tag plane
+// either: both models agree on where the tag cannot be read.
+TEST(CalibratedPreset, DirectSbrReadsNothingFromBelowEither) {
+  const RadarParams radar = radarPreset("ti-iwr1443");
+  for (double th : {95.0, 180.0}) {
+    SlantRun run;
+    run.frames = 2;
+    run.direct_sbr = true;
+    run.direct.frequencies = 8;
+    run.direct.rays_per_lambda = 3.0;
+    const TagReadout t = readSlant(radar, tagScene(), SlantProcessing{}, 10.0, th * kDeg, 0.0, run).tags.front();
+    print(th == 95.0 ? "direct SBR theta 95" : "direct SBR theta 180", t);
+    EXPECT_EQ(t.detection_rate, 0.0) << "theta " << th;
   }
 }
 
