@@ -22,7 +22,7 @@ set(TAGFORGE_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CA
 # tagforge_warnings is INTERFACE and only linked privately: it goes into the export set because
 # static libraries name it in their link interface, but it carries no usage requirements there.
 set(tf_install_targets tagforge_warnings)
-foreach(lib core geometry solid em readout design report)
+foreach(lib core geometry solid em readout calibrate design report)
   if(TARGET tagforge_${lib})
     set_target_properties(tagforge_${lib} PROPERTIES EXPORT_NAME ${lib})
     list(APPEND tf_install_targets tagforge_${lib})

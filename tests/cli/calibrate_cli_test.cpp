@@ -59,7 +59,8 @@ class CalibrateCli : public tagforge::test::TempDirTest {
 TEST_F(CalibrateCli, RecoversTheNoiseFigureFromSimulatedTiCaptures) {
   // The captured radar: the ti-iwr1443 preset with a 21 dB noise figure (the preset says 15 dB),
   // 4 chirp loops per frame to keep the test short; 8 frames per capture, seeds unlike the model's.
-  std::ofstream(p("truth.json")) << R"({"preset": "ti-iwr1443", "noise_figure": "21 dB", "chirps": 4})";
+  // The ideal chain (impairments none) in truth and model: the noise figure is the only unknown.
+  std::ofstream(p("truth.json")) << R"({"preset": "ti-iwr1443", "impairments": "none", "noise_figure": "21 dB", "chirps": 4})";
   const char* poses[] = {"8,45,0", "12,45,0"};
   for (int i = 0; i < 2; ++i) {
     const RunResult r = run("simulate " + kTag + " --at " + poses[i] + " --radar " + p("truth.json") + " --frames 8 --seed " +
@@ -67,7 +68,7 @@ TEST_F(CalibrateCli, RecoversTheNoiseFigureFromSimulatedTiCaptures) {
     ASSERT_EQ(r.code, 0) << r.err;
   }
   const Json manifest = {{"tag", kTag},
-                         {"radar", {{"preset", "ti-iwr1443"}, {"chirps", 4}}},
+                         {"radar", {{"preset", "ti-iwr1443"}, {"impairments", "none"}, {"chirps", 4}}},
                          {"metrics", {"azimuth_error", "elevation_error"}},
                          {"model", {{"frames", 8}, {"seed", 1}}},
                          {"captures", {{{"file", "c0.bin"}, {"pose", {8, 45, 0}}}, {{"file", "c1.bin"}, {"pose", {12, 45, 0}}}}}};

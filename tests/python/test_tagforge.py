@@ -396,8 +396,9 @@ class ReadoutTest(TempDirTest):
     @unittest.skipUnless(CLI, "TAGFORGE_CLI not set")
     def test_slant_equals_the_cli(self):
         tag = example("millisign_8bit.json")
-        cli = CliRun("readout", "slant", tag, "--at", "3,40,0", "--frames", "2", "--seed", "7", "--rays-per-lambda", "4")
-        got = tf.readout_slant(tag, at=(3, 40, 0), frames=2, seed=7, rays_per_lambda=4)
+        # 5 m: with the calibrated preset the tag as built misreads bit 1 at 3 m, 40 deg (docs/readout.md)
+        cli = CliRun("readout", "slant", tag, "--at", "5,40,0", "--frames", "2", "--seed", "7", "--rays-per-lambda", "4")
+        got = tf.readout_slant(tag, at=(5, 40, 0), frames=2, seed=7, rays_per_lambda=4)
         want = cli.result()
         self.assertSameNumbers(got, want)
         self.assertEqual(got["decoded"], got["expected"])
