@@ -60,7 +60,9 @@ Action registerFab(CLI::App& app) {
       summary["drill_hits"] = fab.drills.size();
       text = "Gerber: board " + formatQuantity(fab.board_hi.x() - fab.board_lo.x(), Quantity::Length) + " x " +
              formatQuantity(fab.board_hi.y() - fab.board_lo.y(), Quantity::Length) + ", " +
-             std::to_string(fab.top.size()) + " top copper regions, no vias (no drill file)";
+             std::to_string(fab.top.size()) + " top copper regions, " +
+             (fab.drills.empty() ? std::string("no vias (no drill file)")
+                                 : std::to_string(fab.drills.size()) + " vias (Excellon drill file)");
     } else if (const auto* cr = std::get_if<CrArrayParams>(&spec.shape)) {
       const CrArrayDrawing drawing = crArrayDrawing(*cr);
       // Pieces in the tag frame (no transform), so the stock block is the tag's own size.

@@ -7,6 +7,7 @@ add_library(tagforge_geometry
   icosphere.cpp
   cr_array_tag.cpp
   vaa_tag.cpp
+  vaa_board.cpp
   vaa_linear_tag.cpp
   fab_gerber.cpp
   fab_layout.cpp

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -138,9 +139,210 @@ std::vector<Ring> meshOutlines(const Mesh& mesh, const std::vector<bool>& mask) 
   return out;
 }
 
+std::vector<Ring> rectUnionRings(const std::vector<StripRect>& rects) {
+  // Exact union of axis-parallel rectangles on the grid of their edges (nm-snapped), traced as
+  // rings with the copper on the left (outer rings CCW, holes CW).
+  std::vector<long long> xs, ys;
+  for (const StripRect& r : rects) {
+    if (!(r.hi.x() > r.lo.x() && r.hi.y() > r.lo.y())) continue;
+    xs.push_back(nm(r.lo.x())), xs.push_back(nm(r.hi.x())), ys.push_back(nm(r.lo.y())), ys.push_back(nm(r.hi.y()));
+  }
+  std::sort(xs.begin(), xs.end());
+  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+  std::sort(ys.begin(), ys.end());
+  ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+  if (xs.size() < 2 || ys.size() < 2) return {};
+  const size_t nx = xs.size() - 1, ny = ys.size() - 1;
+  std::vector<char> on(nx * ny, 0);
+  auto idx = [](const std::vector<long long>& v, long long q) {
+    return static_cast<size_t>(std::lower_bound(v.begin(), v.end(), q) - v.begin());
+  };
+  for (const StripRect& r : rects) {
+    if (!(r.hi.x() > r.lo.x() && r.hi.y() > r.lo.y())) continue;
+    const size_t x0 = idx(xs, nm(r.lo.x())), x1 = idx(xs, nm(r.hi.x()));
+    const size_t y0 = idx(ys, nm(r.lo.y())), y1 = idx(ys, nm(r.hi.y()));
+    for (size_t iy = y0; iy < y1; ++iy)
+      for (size_t ix = x0; ix < x1; ++ix) on[iy * nx + ix] = 1;
+  }
+  auto cell = [&](long long ix, long long iy) {
+    return ix >= 0 && iy >= 0 && ix < static_cast<long long>(nx) && iy < static_cast<long long>(ny) &&
+           on[static_cast<size_t>(iy) * nx + static_cast<size_t>(ix)];
+  };
+  // Directed boundary edges between grid nodes (ix, iy), interior on the left.
+  using Node = std::pair<long long, long long>;
+  std::multimap<Node, Node> out;
+  for (long long iy = 0; iy < static_cast<long long>(ny); ++iy)
+    for (long long ix = 0; ix < static_cast<long long>(nx); ++ix) {
+      if (!cell(ix, iy)) continue;
+      if (!cell(ix, iy - 1)) out.insert({{ix, iy}, {ix + 1, iy}});
+      if (!cell(ix + 1, iy)) out.insert({{ix + 1, iy}, {ix + 1, iy + 1}});
+      if (!cell(ix, iy + 1)) out.insert({{ix + 1, iy + 1}, {ix, iy + 1}});
+      if (!cell(ix - 1, iy)) out.insert({{ix, iy + 1}, {ix, iy}});
+    }
+  std::vector<Ring> rings;
+  while (!out.empty()) {
+    std::vector<Node> loop;
+    auto it = out.begin();
+    const Node start = it->first;
+    Node prev = start, cur = it->second;
+    out.erase(it);
+    loop.push_back(start);
+    while (cur != start) {
+      loop.push_back(cur);
+      auto [b, e] = out.equal_range(cur);
+      TF_CHECK(b != e);
+      // At a pinch (two cells touching at a corner) take the left turn: rings stay simple.
+      auto pick = b;
+      if (std::next(b) != e) {
+        const long long dx = cur.first - prev.first, dy = cur.second - prev.second;
+        for (auto k = b; k != e; ++k) {
+          const long long ex = k->second.first - cur.first, ey = k->second.second - cur.second;
+          if (dx * ey - dy * ex > 0) pick = k;
+        }
+      }
+      prev = cur;
+      cur = pick->second;
+      out.erase(pick);
+    }
+    Ring ring;
+    const size_t n = loop.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Node &a = loop[(i + n - 1) % n], &b = loop[i], &c = loop[(i + 1) % n];
+      const long long ux = b.first - a.first, uy = b.second - a.second, wx = c.first - b.first, wy = c.second - b.second;
+      if (ux * wy - uy * wx == 0) continue;  // collinear (on the coarse node grid)
+      ring.emplace_back(static_cast<double>(xs[static_cast<size_t>(b.first)]) * 1e-9,
+                        static_cast<double>(ys[static_cast<size_t>(b.second)]) * 1e-9);
+    }
+    if (ring.size() >= 3) rings.push_back(std::move(ring));
+  }
+  return rings;
+}
+
+double mitreLeg(double w, double h) {
+  // Douville & James (IEEE Trans. MTT 26(3), 1978): optimal mitre M = x / d = 0.52 + 0.65 exp(-1.35 w / h)
+  // (x: outer corner to the cut along the diagonal d = w sqrt 2), valid for w / h >= 0.25; the
+  // removed triangle's legs are x sqrt 2 = 2 M w.
+  return 2.0 * (0.52 + 0.65 * std::exp(-1.35 * w / h)) * w;
+}
+
+namespace {
+
+// Cuts every line bend's outer corner (a ring vertex) by the mitre triangle.
+void mitreRings(std::vector<Ring>& rings, const VaaLayout& lay) {
+  const double w = lay.params.line_width, a = mitreLeg(w, lay.params.substrate_thickness);
+  for (const VaaLine& line : lay.lines) {
+    const auto& c = line.centreline;
+    for (size_t k = 1; k + 1 < c.size(); ++k) {
+      const Vec2 d1 = (c[k] - c[k - 1]).normalized(), d2 = (c[k + 1] - c[k]).normalized();
+      if (std::abs(d1.dot(d2)) > 1e-9) continue;
+      if ((c[k] - c[k - 1]).norm() < a + w || (c[k + 1] - c[k]).norm() < a + w) continue;
+      const Vec2 q = c[k] + 0.5 * w * (d1 - d2);
+      auto cut = [&]() {
+        for (Ring& r : rings) {
+          const double orient = ringArea(r) > 0 ? 1.0 : -1.0;
+          for (size_t v = 0; v < r.size(); ++v) {
+            if ((r[v] - q).norm() >= 1e-10) continue;
+            const Vec2 A = r[(v + r.size() - 1) % r.size()], B = r[(v + 1) % r.size()];
+            const Vec2 u = q - A, t = B - q;
+            // a convex copper corner with both edges at least a long (else other copper meets it)
+            if (orient * (u.x() * t.y() - u.y() * t.x()) <= 0 || u.norm() < a || t.norm() < a) return;
+            r[v] = q - a * u.normalized();
+            r.insert(r.begin() + static_cast<long>(v) + 1, q + a * t.normalized());
+            return;
+          }
+        }
+      };
+      cut();  // no ring vertex there: the bend's corner touches other copper, left square
+    }
+  }
+}
+
+// Every top-copper rectangle of a Hawkeye-routed board: network, patches, line segments.
+std::vector<StripRect> boardCopperRects(const VaaLayout& lay) {
+  const VaaTagParams& p = lay.params;
+  std::vector<StripRect> rects = lay.network;
+  for (int j = 0; j < p.m; ++j)
+    for (int i = 0; i < p.n; ++i)
+      for (const StripRect& r : vaaPatchRects(lay, i, j)) rects.push_back(r);
+  for (const VaaLine& line : lay.lines)
+    for (const StripRect& r : stripRects(line.centreline, p.line_width)) rects.push_back(r);
+  return rects;
+}
+
+VaaFabrication hawkeyeFabrication(const VaaLayout& lay) {
+  VaaFabrication fab;
+  fab.params = lay.params;
+  fab.board_lo = lay.board_lo;
+  fab.board_hi = lay.board_hi;
+  const VaaTagParams& p = lay.params;
+  const std::vector<StripRect> rects = boardCopperRects(lay);
+  // One region: the lines, modulators and bias network are one connected copper net at DC.
+  CopperRegion top{"top", "", rectUnionRings(rects)};
+  if (p.mitre) mitreRings(top.rings, lay);
+  for (const Ring& r : top.rings) fab.top_copper_area_m2 += ringArea(r);
+  fab.top.push_back(std::move(top));
+  const Vec2 lo = lay.board_lo, hi = lay.board_hi;
+  fab.bottom.push_back({"ground", "GND", {{lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}}}});
+  fab.bottom_copper_area_m2 = (hi - lo).prod();
+  for (const VaaVia& v : lay.vias) fab.drills.push_back({v.at, v.drill, true});
+  return fab;
+}
+
+}  // namespace
+
+DrcReport vaaDrc(const VaaLayout& lay, double minClearance, double minRing) {
+  DrcReport rep;
+  const VaaTagParams& p = lay.params;
+  const std::vector<StripRect> rects = boardCopperRects(lay);
+  auto gap = [](const StripRect& a, const StripRect& b) {
+    const double dx = std::max({0.0, a.lo.x() - b.hi.x(), b.lo.x() - a.hi.x()});
+    const double dy = std::max({0.0, a.lo.y() - b.hi.y(), b.lo.y() - a.hi.y()});
+    return std::hypot(dx, dy);
+  };
+  auto at = [](const StripRect& r) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "[%.3f, %.3f]-[%.3f, %.3f] mm", r.lo.x() * 1e3, r.lo.y() * 1e3, r.hi.x() * 1e3,
+                  r.hi.y() * 1e3);
+    return std::string(buf);
+  };
+  rep.min_clearance = std::numeric_limits<double>::infinity();
+  const double touch = 1e-9;
+  for (size_t a = 0; a < rects.size(); ++a)
+    for (size_t b = a + 1; b < rects.size(); ++b) {
+      const double g = gap(rects[a], rects[b]);
+      if (g <= touch) continue;  // touching or overlapping: the same copper
+      ++rep.checked_pairs;
+      rep.min_clearance = std::min(rep.min_clearance, g);
+      if (g < minClearance * (1 - 1e-9))
+        rep.violations.push_back("clearance " + mm6(g) + " mm < " + mm6(minClearance) + " mm between " + at(rects[a]) +
+                                 " and " + at(rects[b]));
+    }
+  rep.min_annular_ring = std::numeric_limits<double>::infinity();
+  for (const VaaVia& v : lay.vias) {
+    const double ring = 0.5 * (v.pad - v.drill);
+    rep.min_annular_ring = std::min(rep.min_annular_ring, ring);
+    if (ring < minRing * (1 - 1e-9))
+      rep.violations.push_back("annular ring " + mm6(ring) + " mm < " + mm6(minRing) + " mm at via (" +
+                               mm6(v.at.x()) + ", " + mm6(v.at.y()) + ") mm");
+    // The hole sits in a pad (plated to the top copper).
+    const StripRect hole{v.at - Vec2(0.5 * v.drill, 0.5 * v.drill), v.at + Vec2(0.5 * v.drill, 0.5 * v.drill)};
+    bool inPad = false;
+    for (const StripRect& r : rects)
+      inPad = inPad || (r.lo.x() <= hole.lo.x() && r.lo.y() <= hole.lo.y() && r.hi.x() >= hole.hi.x() &&
+                        r.hi.y() >= hole.hi.y());
+    if (!inPad) rep.violations.push_back("via at " + at(hole) + " has no copper pad around it");
+  }
+  for (const StripRect& r : rects)
+    if (r.lo.x() < lay.board_lo.x() - 1e-9 || r.lo.y() < lay.board_lo.y() - 1e-9 ||
+        r.hi.x() > lay.board_hi.x() + 1e-9 || r.hi.y() > lay.board_hi.y() + 1e-9)
+      rep.violations.push_back("copper " + at(r) + " outside the board outline");
+  return rep;
+}
+
 VaaFabrication vaaFabrication(const VaaTagParams& p) {
   VaaFabrication fab;
   const VaaLayout lay = vaaLayout(p);
+  if (lay.params.routing == VaaRouting::Hawkeye) return hawkeyeFabrication(lay);
   fab.params = lay.params;
   fab.board_lo = lay.board_lo;
   fab.board_hi = lay.board_hi;
@@ -338,7 +540,8 @@ Json vaaFabJson(const VaaFabrication& fab, const std::vector<FabFile>& files) {
   }
   j["files"] = layers;
   j["patches"] = p.n * p.m;
-  j["lines"] = fab.top.size() - static_cast<size_t>(p.n * p.m);
+  j["lines"] = p.routing == VaaRouting::Hawkeye ? static_cast<size_t>(p.n * p.m / 2)
+                                                : fab.top.size() - static_cast<size_t>(p.n * p.m);
   j["drill_hits"] = fab.drills.size();
   if (fab.drills.empty())
     j["drill"] = "none: the model's patches are inset-fed from top-layer microstrip and the ground is a plain plane, "

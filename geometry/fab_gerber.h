@@ -55,7 +55,27 @@ struct VaaFabrication {
   double top_copper_area_m2 = 0.0, bottom_copper_area_m2 = 0.0;  // EM surface areas of the layers
 };
 
-// Outlines of every copper part of makeVaaTag(p), grouped by layer and net.
+// Exact union of axis-parallel rectangles as rings (outer CCW, holes CW; touching corners split).
+std::vector<Ring> rectUnionRings(const std::vector<StripRect>& rects);
+// Leg of the optimal 45 deg mitre triangle cut from a bend's outer corner (Douville & James 1978), m.
+double mitreLeg(double line_width, double substrate_thickness);
+
+// Design-rule check of a board's top copper (docs/fabrication.md "DRC"): every two copper
+// rectangles (patch pieces, line segments, modulator and bias copper, via pads) that do not touch
+// are at least min_clearance apart; every via's annular ring (pad - drill) / 2 >= min_annular_ring;
+// every via sits in a pad; all copper inside
+// the outline. Defaults: the common 4 mil / 0.1 mm rule of PCB fabs (clearance and ring).
+struct DrcReport {
+  std::vector<std::string> violations;  // one line each, with positions in mm
+  size_t checked_pairs = 0;
+  double min_clearance = 0.0;           // m, smallest gap found between non-touching copper
+  double min_annular_ring = 0.0;        // m (infinity without vias)
+};
+DrcReport vaaDrc(const VaaLayout& lay, double min_clearance = 0.1e-3, double min_annular_ring = 0.1e-3);
+
+// Outlines of every copper part of makeVaaTag(p), grouped by layer and net. Routing "hawkeye":
+// one top region, the union of patches, lines (mitred when p.mitre), modulators and bias copper,
+// and one plated drill hit per via.
 VaaFabrication vaaFabrication(const VaaTagParams& p);
 
 // File texts. `function` is the X2 .FileFunction value ("Copper,L1,Top"); `title` goes into

@@ -109,6 +109,15 @@ namespace {
 std::vector<std::vector<Vec2>> patchPolygons(const VaaLayout& lay, int i, int j) {
   const VaaTagParams& p = lay.params;
   const Vec2 c = lay.elementCentre(i, j);
+  if (p.feed_x) {
+    // The -y-fed outline turned +90 deg about the centre: -y -> +x (counter-clockwise order kept).
+    VaaLayout local = lay;
+    local.params.feed_x = false;
+    auto out = patchPolygons(local, i, j);
+    for (auto& poly : out)
+      for (Vec2& v : poly) v = c + Vec2(-(v - c).y(), (v - c).x());
+    return out;
+  }
   const double xl = c.x() - 0.5 * p.patch_width, xr = c.x() + 0.5 * p.patch_width;
   const double yb = c.y() - 0.5 * p.patch_length, yt = c.y() + 0.5 * p.patch_length;
   const double yn = lay.feedPoint(i, j).y();
@@ -130,6 +139,17 @@ std::string lineName(size_t k) { return "line/" + std::to_string(k); }
 
 double routingPitchY(const VaaTagParams& p) {
   return p.patch_length + p.n * (p.line_width + p.line_spacing) + p.line_spacing;
+}
+
+void validateHawkeye(const VaaTagParams& p) {
+  if (!p.feed_x) bad("/feed_edge", "routing \"hawkeye\" needs feed_edge \"+x\" (its lines leave every patch along +x)");
+  if (p.m != 4 || p.n < 1) bad("/m", "routing \"hawkeye\" is defined for m = 4 rows (got " + std::to_string(p.m) + ")");
+  if (p.pitch_x < p.patch_length + p.line_spacing)
+    bad("/pitch", "pitch along x " + mm(p.pitch_x) + " leaves less than line_spacing between the x-fed patches (length " +
+                      mm(p.patch_length) + " along x)");
+  if (p.pitch_y < p.patch_width + p.line_spacing)
+    bad("/pitch", "pitch along y " + mm(p.pitch_y) + " leaves less than line_spacing between the x-fed patches (width " +
+                      mm(p.patch_width) + " along y)");
 }
 
 void validate(const VaaTagParams& p) {
@@ -163,6 +183,8 @@ void validate(const VaaTagParams& p) {
   if (p.inset_depth > 0.0 ? notch >= p.patch_width : p.line_width >= p.patch_width)
     bad("/patch/inset_gap", "notch width line_width + 2 inset_gap = " + mm(notch) +
                                 " must be smaller than the patch width " + mm(p.patch_width));
+  if (p.routing == VaaRouting::Hawkeye) return validateHawkeye(p);
+  if (p.feed_x) bad("/feed_edge", "feed_edge \"+x\" needs routing \"hawkeye\"; the perimeter routing feeds on -y");
   if (p.pitch_x <= p.patch_width)
     bad("/pitch", "pitch along x " + mm(p.pitch_x) + " makes patches of width " + mm(p.patch_width) +
                       " overlap: need >= " + mm(p.patch_width + p.line_spacing) + " (width + line_spacing)");
@@ -346,6 +368,13 @@ VaaTagParams parseVaaTag(ObjectReader& r) {
   p.copper_density =
       r.quantity("copper_density", Quantity::Density, p.copper_density, Bounds{0.0, 30000.0, true, false});
   p.margin = r.quantity("margin", Quantity::Length, -1.0, Bounds::nonNegative());
+  const std::string edge = r.string("feed_edge", "-y");
+  if (edge == "+x")
+    p.feed_x = true;
+  else if (edge != "-y")
+    r.fail("feed_edge", "unknown feed edge '" + edge + "'; allowed: \"-y\" (y-polarised), \"+x\" (x-polarised)");
+  p.mitre = r.boolean("mitre", false);
+  parseVaaBoard(r, p);
   r.finish();
   // Completion, consistency and routing checks report their pointer relative to this object.
   // Returns the completed parameters, so the spec carries the numbers actually used.
@@ -364,6 +393,7 @@ Vec2 VaaLayout::elementCentre(int i, int j) const {
 
 Vec2 VaaLayout::feedPoint(int i, int j) const {
   const Vec2 c = elementCentre(i, j);
+  if (params.feed_x) return {c.x() + 0.5 * params.patch_length - params.inset_depth, c.y()};
   return {c.x(), (c.y() - 0.5 * params.patch_length) + params.inset_depth};
 }
 
@@ -372,6 +402,10 @@ VaaLayout vaaLayout(const VaaTagParams& in) {
   lay.params = vaaCompleted(in);
   const VaaTagParams& p = lay.params;
   validate(p);
+  if (p.routing == VaaRouting::Hawkeye) {
+    vaaHawkeyeLayout(lay);
+    return lay;
+  }
   const int n = p.n, m = p.m, half = m / 2;
   const double w = p.line_width, s = p.line_spacing, T = w + s, lg = p.lambda_g;
   // Track t of the routing gap below row `row` (t = 0 next to the row).
@@ -379,15 +413,8 @@ VaaLayout vaaLayout(const VaaTagParams& in) {
     return lay.elementCentre(0, row).y() - 0.5 * p.patch_length - s - 0.5 * w - t * T;
   };
   for (int j = 0; j < half; ++j)
-    for (int i = 0; i < n; ++i) {
-      VaaPair q;
-      q.i0 = i;
-      q.j0 = j;
-      q.i1 = n - 1 - i;
-      q.j1 = m - 1 - j;
-      q.side = (half - 1 - j) % 2 == 0 ? +1 : -1;  // innermost row pair right, then alternating
-      lay.pairs.push_back(q);
-    }
+    for (int i = 0; i < n; ++i)  // innermost row pair right, then alternating
+      lay.pairs.push_back(vaaCentrosymmetricPair(i, j, n, m, (half - 1 - j) % 2 == 0 ? +1 : -1));
   auto trackBottom = [&](const VaaPair& q) { return q.side > 0 ? n - 1 - q.i0 : q.i0; };
   auto trackTop = [&](const VaaPair& q) { return q.side > 0 ? q.i0 : n - 1 - q.i0; };
   const double u0 = lay.elementCentre(n - 1, 0).x() + 0.5 * p.patch_width + s + 0.5 * w;
@@ -477,6 +504,26 @@ VaaLayout vaaLayout(const VaaTagParams& in) {
 
 std::vector<VaaPair> vaaPairTable(const VaaTagParams& p) { return vaaLayout(p).pairs; }
 
+VaaPair vaaCentrosymmetricPair(int i, int j, int n, int m, int side) {
+  VaaPair q;
+  q.i0 = i;
+  q.j0 = j;
+  q.i1 = n - 1 - i;
+  q.j1 = m - 1 - j;
+  q.side = side;
+  return q;
+}
+
+std::vector<StripRect> vaaPatchRects(const VaaLayout& lay, int i, int j) {
+  std::vector<StripRect> out;
+  for (const auto& poly : patchPolygons(lay, i, j)) {
+    Eigen::AlignedBox2d b;
+    for (const Vec2& v : poly) b.extend(v);
+    out.push_back({b.min(), b.max()});
+  }
+  return out;
+}
+
 // ---------------------------------------------------------------- EM surface and pieces
 
 Mesh makeVaaTag(const VaaTagParams& params) {
@@ -539,6 +586,14 @@ std::vector<SolidPiece> vaaPieces(const VaaTagParams& params, const FabricationP
   for (size_t k = 0; k < lay.lines.size(); ++k)
     for (const Rect& r : stripPieceRects(lay.lines[k].centreline, p.line_width, intoPatch))
       copper(r.lo, r.hi, 0.0, t, lineName(k));
+  // Hawkeye board: modulator and bias copper, and each via as a square copper post (drill-wide)
+  // from the ground's underside to its pad's top, through the substrate.
+  for (const Rect& r : lay.network) copper(r.lo, r.hi, 0.0, t, "network");
+  for (const VaaVia& v : lay.vias) {
+    const Vec2 hp(0.5 * v.pad, 0.5 * v.pad), hd(0.5 * v.drill, 0.5 * v.drill);
+    copper(v.at - hp, v.at + hp, 0.0, t, "via_pad");
+    copper(v.at - hd, v.at + hd, -h - t, t, "via");
+  }
   return out;
 }
 

@@ -22,6 +22,39 @@ enum class VaaInsetRule {
   Cos2,         // R_in(y0) = R_in(0) cos^2(pi y0 / L), R_in(0) = 1 / (2 (G1 + G12)) (Balanis 14.2)
 };
 
+// How the pair lines are routed (docs/geometry-vaa.md).
+enum class VaaRouting {
+  Perimeter,  // the generic tag: traces in the gap below each row, round the left/right perimeter
+  Hawkeye,    // Hawkeye's board (MobiSys '23): nested U routes, outer rows round the left side,
+              // inner rows through the middle and round the right side (geometry/vaa_board.cpp)
+};
+
+// Hawkeye's routing, modulator network and board (used only with routing = Hawkeye); parameter
+// table with units, defaults and sources: geometry/vaa_board.cpp.
+struct VaaBoardParams {
+  double board_width = 0.0, board_height = 0.0;  // m, outline (0: copper + margin)
+  double array_x = -1.0, array_y = -1.0;         // m, array centre from the outline's lower-left (< 0: centred)
+  double lane_pitch_x = 0.0, lane_pitch_y = 0.0;  // m, centre spacing of the nested side / top-bottom lanes (0: w + s)
+  double lane_clearance = 0.0;                   // m, patch edge to the first top/bottom lane centre (0: s + w/2)
+  double side_clearance_left = 0.0, side_clearance_right = 0.0;  // m, patch edge to the first side lane (0: 4 w)
+  double feed_stub = 0.0;                        // m, patch (+x) edge to the riser of an unmodulated element (0: 4 w)
+  bool pad_to_lambda_g = true;                   // lengths L_min + k lambda_g (side lanes moved out); false: as routed
+  std::vector<int> modulator_rows;               // rows j with a modulator on their element (empty: none)
+  double coupler_width = 2.675e-3, coupler_height = 2.6e-3;     // m, branch-line ring outer size (x, y)
+  double coupler_series_width = 0.8e-3;          // m, the ring's vertical (x-normal) arms; the others: line_width
+  double coupler_dx = 3.2655e-3, coupler_dy = 2.824e-3;  // m, ring centre from the patch centre (+x; dy toward -y in the lower half, +y in the upper)
+  double via_drill = 0.2e-3, via_pad = 0.4e-3;   // m
+  double bias_line_width = 0.2e-3;               // m
+  bool rf_choke = true;                          // a lambda_g/4 open stub on every patch bias line
+  double bias_pad_size = 4e-3;                   // m (square; 0: no pad)
+  double bias_pad_x = -1.0, bias_pad_y = -1.0;   // m, pad centre from the outline's lower-left (< 0: lower right corner)
+  int bias_pad_vias = 6;
+  double bias_pad_via_pitch = 0.6e-3;            // m
+  double bias_bus_width = 1.55e-3;               // m, the bias bus along the +x board edge
+  double bias_bus_bottom = 2.0e-3;               // m, the bias bus along the -y board edge
+  double bias_corner_x = 7.55e-3, bias_corner_y = 5.0e-3;  // m, copper block in the lower-right corner
+};
+
 struct VaaTagParams {
   double frequency = 24.125e9;  // Hz, design (centre) frequency
   int n = 4;                    // elements along x
@@ -46,6 +79,18 @@ struct VaaTagParams {
   double line_spacing = 0.0;     // m, edge-to-edge copper spacing of a trace to other copper (0: computed)
   VaaInsetRule inset_rule = VaaInsetRule::MatinSayeed;
   std::string substrate_material = "RO4003C";
+  // Added for Hawkeye's board (defaults keep the generic tag):
+  bool feed_x = false;   // false: patches fed on their -y edge (y-polarised); true: on their +x edge (x-polarised,
+                         // patch.length then runs along x and patch.width along y)
+  bool mitre = false;    // 45 deg mitred line bends in the fabrication copper (the EM strip keeps square bends)
+  VaaRouting routing = VaaRouting::Perimeter;
+  VaaBoardParams board;  // routing = Hawkeye only
+};
+
+// A via (plated hole from the top copper to the ground) with its top pad (square in the copper).
+struct VaaVia {
+  Eigen::Vector2d at{0, 0};
+  double drill = 0.0, pad = 0.0;  // m
 };
 
 // One centrosymmetric pair and the line that joins it.
@@ -68,6 +113,10 @@ struct VaaLine {
   double shift = 0.0;      // m, outward shift of the perimeter segment used instead of teeth
 };
 
+struct StripRect {
+  Eigen::Vector2d lo, hi;
+};
+
 // Everything the generator computes: completed parameters, the pair table, the routes and the
 // substrate outline. lines[k] joins pairs[k]; mesh part "line/k".
 struct VaaLayout {
@@ -76,11 +125,23 @@ struct VaaLayout {
   std::vector<VaaLine> lines;
   Eigen::Vector2d board_lo{0, 0}, board_hi{0, 0};  // substrate and ground outline (xy)
   double shortest = 0.0;                           // m, L_min (routed distance of the shortest route)
+  // Hawkeye routing only: the modulator network and bias copper (axis-parallel rectangles, may
+  // overlap each other and the lines), the vias, and each pair's electrical length through its
+  // modulator beyond the line (feed connector + coupler path), already inside line_length.
+  std::vector<StripRect> network;
+  std::vector<VaaVia> vias;
+  std::vector<double> modulator_path;
   Eigen::Vector2d elementCentre(int i, int j) const;
   Eigen::Vector2d feedPoint(int i, int j) const;  // where the line meets the patch (notch bottom)
 };
 
 VaaTagParams parseVaaTag(ObjectReader& r);
+// Hawkeye routing (geometry/vaa_board.cpp): pairs, lines, network, vias and outline of `lay`
+// (lay.params completed and validated). Throws InputError (pointer relative to the spec).
+void vaaHawkeyeLayout(VaaLayout& lay);
+void parseVaaBoard(ObjectReader& r, VaaTagParams& p);
+// Patch copper (notch cut out) as axis-parallel rectangles, either feed orientation.
+std::vector<StripRect> vaaPatchRects(const VaaLayout& lay, int i, int j);
 // Optional key "pitch": a length (x = y) or [x, y] (positive lengths); x, y unchanged when absent.
 // Shared with vaa_linear_tag.
 void parsePitchXY(ObjectReader& r, double& x, double& y);
@@ -91,12 +152,12 @@ void parsePitchXY(ObjectReader& r, double& x, double& y);
 // stripPieceRects: boxes for the fabrication solid, one per segment, extended by w/2 at every bend
 // (consecutive segments overlap in the bend square instead of touching along an edge only, which
 // CGAL's union refuses) and by `intoPatch` past both ends into the patches.
-struct StripRect {
-  Eigen::Vector2d lo, hi;
-};
+
 std::vector<StripRect> stripRects(const std::vector<Eigen::Vector2d>& c, double w);
 std::vector<StripRect> stripPieceRects(const std::vector<Eigen::Vector2d>& c, double w, double intoPatch);
 std::vector<VaaPair> vaaPairTable(const VaaTagParams& p);
+// Element (i, j) with its centrosymmetric partner (n-1-i, m-1-j); `side` as VaaPair::side.
+VaaPair vaaCentrosymmetricPair(int i, int j, int n, int m, int side);
 Mesh makeVaaTag(const VaaTagParams& p);
 // Pieces: "substrate" box, copper "ground" box below it, copper boxes for each convex patch piece
 // ("patch/i,j") and each line segment ("line/k"). Line boxes overlap at bends (each segment box

@@ -125,7 +125,8 @@ add_dependencies(tagforge_tests_capture_cli tagforge)
 tagforge_add_tests(tagforge_tests_fab
   LIBS tagforge::geometry tagforge::solid
   SOURCES
-    geometry/fab_test.cpp)
+    geometry/fab_test.cpp
+    geometry/vaa_hawkeye_board_test.cpp)
 target_compile_definitions(tagforge_tests_fab PRIVATE TAGFORGE_CLI="$<TARGET_FILE:tagforge>")
 add_dependencies(tagforge_tests_fab tagforge)
 

@@ -23,17 +23,22 @@ def parse(text):
         aps[int(m.group(1))] = (m.group(2), float(m.group(3)), float(m.group(4) or 0))
     regions, flashes = [], []
     cur, ap, mode, x, y = None, None, 1, 0.0, 0.0
-    body = re.sub(r"%[^%]*%", "", text)
+    # Polarity: a clear (%LPC%) region is kept as ("clear", ring) and cut by raster_area.
+    body = re.sub(r"%LP([DC])\*%", lambda m: "LP" + m.group(1) + "*", text)
+    body = re.sub(r"%[^%]*%", "", body)
+    clear = False
     for cmd in body.replace("\n", "").split("*"):
         if not cmd or cmd.startswith("G04"):
             continue
+        if cmd in ("LPD", "LPC"):
+            clear = cmd == "LPC"; continue
         m = re.match(r"G54D(\d+)$", cmd) or re.match(r"D(\d+)$", cmd)
         if m and int(m.group(1)) >= 10:
             ap = int(m.group(1)); continue
         if cmd == "G36":
             cur = []; continue
         if cmd == "G37":
-            regions += [c for c in cur if len(c) > 2]; cur = None; continue
+            regions += [("clear", c) if clear else c for c in cur if len(c) > 2]; cur = None; continue
         if cmd in ("G75", "M02", "G01", "G02", "G03"):
             if cmd != "G75" and cmd != "M02":
                 mode = int(cmd[1:])
@@ -83,30 +88,28 @@ def shoelace(p):
 def raster_area(polys, lo, hi, cell, png=None):
     """Union area of even-odd-filled polygons on a scanline grid (checks overlaps)."""
     nx = int(round((hi[0] - lo[0]) / cell)); ny = int(round((hi[1] - lo[1]) / cell))
-    edges = []
-    for p in polys:
-        for k in range(len(p)):
-            a, b = p[k - 1], p[k]
-            if a[1] != b[1]:
-                edges.append((a, b))
     total = 0
     img = []
     for r in range(ny - 1, -1, -1):
         yc = lo[1] + (r + 0.5) * cell
-        spans = []
+        spans, cuts = [], []
         for idx, poly in enumerate(polys):
+            target = spans
+            if isinstance(poly, tuple):
+                target, poly = cuts, poly[1]
             xs = []
             for k in range(len(poly)):
                 a, b = poly[k - 1], poly[k]
                 if (a[1] <= yc) != (b[1] <= yc):
                     xs.append(a[0] + (yc - a[1]) * (b[0] - a[0]) / (b[1] - a[1]))
             xs.sort()
-            spans += [(xs[q], xs[q + 1]) for q in range(0, len(xs) - 1, 2)]
+            target += [(xs[q], xs[q + 1]) for q in range(0, len(xs) - 1, 2)]
         row = bytearray(nx)
-        for a, b in spans:
-            c0 = max(0, int(math.ceil((a - lo[0]) / cell - 0.5))); c1 = min(nx, int(math.floor((b - lo[0]) / cell - 0.5)) + 1)
-            for c in range(c0, c1):
-                row[c] = 1
+        for val, group in ((1, spans), (0, cuts)):
+            for a, b in group:
+                c0 = max(0, int(math.ceil((a - lo[0]) / cell - 0.5))); c1 = min(nx, int(math.floor((b - lo[0]) / cell - 0.5)) + 1)
+                for c in range(c0, c1):
+                    row[c] = val
         total += sum(row)
         img.append(bytes(255 * (1 - v) for v in row))
     if png:
