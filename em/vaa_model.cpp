@@ -139,7 +139,10 @@ double VaaSolver::elementBroadsideGain(double freq_hz) const {
   return g;
 }
 
-std::array<double, 2> VaaSolver::elementPattern(const Direction& d, double freq_hz) const {
+std::array<double, 2> VaaSolver::elementPattern(const Direction& dTag, double freq_hz) const {
+  // An x-polarised patch (feed_x) is the y-polarised one turned by -90 deg about z: its pattern at
+  // (theta, phi) is the y-polarised pattern at (theta, phi + 90 deg), same (theta, phi) components.
+  const Direction d = layout_.params.feed_x ? Direction{dTag.theta, dTag.phi + 0.5 * kPi} : dTag;
   const double k = wavenumber(freq_hz);
   const double f0 = patternFactor({0.0, 0.0}, k);
   const double amp = std::sqrt(elementBroadsideGain(freq_hz)) * patternFactor(d, k) / f0;
@@ -208,16 +211,17 @@ Complex VaaSolver::shortReflection(double freq_hz) const { return em::shortRefle
 
 Complex VaaSolver::platePartBroadside(double freq_hz) const {
   // The board rectangle at the ground, co-pol along the patches' polarization (y).
-  return broadsidePlateAmplitude(layout_.board_lo, layout_.board_hi, -layout_.params.substrate_thickness, Vec3::UnitY(),
-                                 freq_hz);
+  // (x for patches fed on their +x edge: feed_x).
+  return broadsidePlateAmplitude(layout_.board_lo, layout_.board_hi, -layout_.params.substrate_thickness,
+                                 layout_.params.feed_x ? Vec3::UnitX() : Vec3::UnitY(), freq_hz);
 }
 
 Complex VaaSolver::antennaPhase(double freq_hz) const {
   if (options_.antenna_phase_deg) return std::polar(1.0, *options_.antenna_phase_deg * kPi / 180.0);
   // Broadside absorption: -Gamma_sc A q = -|q| s_plate / |s_plate|, q = (p(0) . y)^2 the co-pol
-  // self-term pattern product at broadside (real, > 0 for the y-polarised patch).
+  // self-term pattern product at broadside (real, > 0; q = (p(0) . x)^2 for feed_x).
   const auto p0 = elementPattern({0.0, 0.0}, freq_hz);  // theta_hat = x, phi_hat = y at (0, 0)
-  TF_CHECK(p0[1] * p0[1] > 0);
+  TF_CHECK(p0[layout_.params.feed_x ? 0 : 1] * p0[layout_.params.feed_x ? 0 : 1] > 0);
   const Complex sp = platePartBroadside(freq_hz);
   TF_CHECK(std::abs(sp) > 0);
   return absorptionPhase(sp, shortReflection(freq_hz));

@@ -717,3 +717,157 @@ TEST(VaaMismatch, PairNetworkIsTheExactPassiveTwoPort) {
       }
     }
 }
+
+// ---------------------------------------------------------------- Hawkeye's real board
+// examples/hawkeye_tag.json: the authors' board (66 x 66 mm, pitch 7.494 x 14.988 mm, x-polarised
+// patches, the routed line lengths and the modulators' coupler path). Hawkeye stands its tag with
+// the patches' resonant axis vertical (docs/em-vaa.md), so for this x-polarised board elevation
+// is the xz-plane (phi = 0, VV, E-plane) and azimuth the yz-plane (phi = 90, HH, H-plane).
+namespace {
+VaaTagParams hawkeyeBoard() {
+  const auto spec = geometry::loadSpec(std::string(TAGFORGE_SOURCE_DIR) + "/examples/hawkeye_tag.json");
+  return std::get<VaaTagParams>(spec.shape);
+}
+// Hawkeye's measured modulator (Sec. 3.2, Fig. 7): phase between the states 177..179.8 deg over
+// 24.00..24.25 GHz, loss under 1.17 dB in either state.
+VaaOptions boardState(int state, double phaseDeg = 178.4, double q = 0.5) {
+  VaaOptions o;
+  o.modulator_state = state;
+  o.modulator_phase_deg = phaseDeg;
+  o.modulator_loss_db = {1.17, 1.17};
+  o.ground_taper = q;
+  return o;
+}
+}  // namespace
+
+TEST(VaaHawkeyeBoard, RealGeometryEntersTheModel) {
+  const VaaSolver s(hawkeyeBoard(), boardState(0));
+  const auto& lay = s.layout();
+  EXPECT_NEAR(lay.params.pitch_y / (kC0 / kF0), 1.21, 0.01);  // Hawkeye: 1.21 lambda0
+  EXPECT_NEAR(lay.params.pitch_x / (kC0 / kF0), 0.60, 0.01);
+  EXPECT_NEAR(s.boardWidth(), 66e-3, 1e-9);
+  EXPECT_NEAR(s.boardHeight(), 66e-3, 1e-9);
+  // x-polarised: broadside co-pol is theta_hat = x at (0, 0); the cross term vanishes.
+  const auto p0 = s.elementPattern({0.0, 0.0}, kF0);
+  EXPECT_GT(std::abs(p0[0]), 1.0);
+  EXPECT_NEAR(p0[1], 0.0, 1e-12);
+  // Through transmission of every pair: the line length carries the loss of the real route.
+  for (size_t k = 0; k < lay.pairs.size(); ++k) {
+    const double want = std::exp(-s.lineAttenuation(kF0) * lay.pairs[k].line_length) * std::pow(10.0, -1.17 / 20);
+    const double got = std::abs(s.lineTransmission(k, kF0));
+    EXPECT_NEAR(got, want, 0.02 * want) << "pair " << k << " (line " << lay.pairs[k].line_length * 1e3 << " mm)";
+  }
+}
+
+// Fig. 4 on the real board's modulated return: beamwidths 90 / 140 deg (+-20 deg: the cavity
+// model's slot pattern and the fitted ground taper are the uncertainty, docs/em-vaa.md), mean gain
+// over the equal 66 x 66 mm plate against 17.2 dB (see the docs for the tolerance). 0.1 deg steps
+// for the mean (0.05 deg changes it by < 0.1 dB, checked once) and for the beamwidth (refined).
+TEST(VaaHawkeyeBoard, ModulatedReturnBeamwidthsAndMeanGain) {
+  const VaaSolver a0(hawkeyeBoard(), boardState(0)), a1(hawkeyeBoard(), boardState(1));
+  const ModulatedVaaSolver mod(a0, a1);
+  const double el = beamwidth10(mod, 0, Pol::VV, 0.05, 1.0), az = beamwidth10(mod, 90, Pol::HH, 0.05, 1.0);
+  const auto gEl = cutGain(mod, a0.boardWidth(), a0.boardHeight(), 0, Pol::VV, 10, 60, 0.1);
+  const auto gAz = cutGain(mod, a0.boardWidth(), a0.boardHeight(), 90, Pol::HH, 10, 60, 0.1);
+  const double mean = 0.5 * (gAz.meanDbRaw + gEl.meanDbRaw);
+  std::cout << "[ VaaHawkeyeBoard ] modulated return, 178.4 deg / 1.17 dB modulator, q = 0.5: 10 dB beamwidths "
+            << "azimuth (yz, HH) " << az << " deg, elevation (xz, VV) " << el << " deg (Hawkeye 90 / 140); mean gain "
+            << "over the 66 x 66 mm plate, |theta| 10..60: azimuth " << gAz.meanDbRaw << " dB, elevation "
+            << gEl.meanDbRaw << " dB, mean " << mean << " dB (Hawkeye 17.2)\n";
+  EXPECT_NEAR(az, 90.0, 20.0);
+  EXPECT_NEAR(el, 140.0, 20.0);
+  EXPECT_GT(el, az);
+  // Mean gain: the same model on the generic board (46.15 x 46.20 mm) gives 16.1 dB with this
+  // modulator (docs/em-vaa.md, raw mean). On the real board three things change, each a closed form:
+  // the equal plate's sidelobe envelope grows as the square of the board side across the cut
+  // (PO: 4 pi A^2 / lambda^2 cos^2 / (2 (k a sin t)^2) ~ b^2), the pairs' through sum sum_k |T_k|
+  // carries the real lines' loss, and the element gain differs (h = 0.203 mm; compared cut by
+  // cut over the same angles). The real-board mean must be the generic one moved by these, to
+  // 0.3 dB (the residual: the mean of a dB ratio is not the dB of the mean ratio near the nulls).
+  VaaOptions g0 = boardState(0), g1 = boardState(1);
+  g0.modulator_phase_deg = g1.modulator_phase_deg = 178.4;
+  const VaaSolver b0(hawkeye(), g0), b1(hawkeye(), g1);
+  const ModulatedVaaSolver gen(b0, b1);
+  // (Against the plate's sidelobe envelope, where the plate term is exactly the b^2 law; the raw
+  // mean also samples the plate's nulls, which moves it by a few tenths of a dB with the board size.)
+  const double genMean = 0.5 * (cutGain(gen, b0.boardWidth(), b0.boardHeight(), 0, Pol::HH, 10, 60, 0.1).meanDbEnvelope +
+                                cutGain(gen, b0.boardWidth(), b0.boardHeight(), 90, Pol::VV, 10, 60, 0.1).meanDbEnvelope);
+  const double meanEnv = 0.5 * (gAz.meanDbEnvelope + gEl.meanDbEnvelope);
+  auto sumT = [](const VaaSolver& s) {
+    double t = 0;
+    for (size_t k = 0; k < s.layout().pairs.size(); ++k) t += std::abs(s.lineTransmission(k, kF0));
+    return t;
+  };
+  const double plateDb = 0.5 * (20 * std::log10(a0.boardHeight() / b0.boardHeight()) +
+                                20 * std::log10(a0.boardWidth() / b0.boardWidth()));
+  const double lineDb = 20 * std::log10(sumT(a0) / sumT(b0));
+  // Element gains compared over the same angles and cuts (E-plane: real phi 0, generic phi 90).
+  double elementDb = 0;
+  int ne = 0;
+  for (double th = 10; th <= 60 + 1e-9; th += 0.1, ne += 2)
+    elementDb += 20 * std::log10(a0.elementGain({degToRad(th), 0.0}, kF0) / b0.elementGain({degToRad(th), kPiT / 2}, kF0)) +
+                 20 * std::log10(a0.elementGain({degToRad(th), kPiT / 2}, kF0) / b0.elementGain({degToRad(th), 0.0}, kF0));
+  elementDb /= ne;
+  const double predicted = genMean - plateDb + lineDb + elementDb;
+  std::cout << "[ VaaHawkeyeBoard ] over the plate envelope: generic board " << genMean << " dB; plate " << -plateDb
+            << " dB, lines " << lineDb << " dB, element gain " << elementDb << " dB -> predicted " << predicted
+            << " dB, model " << meanEnv << " dB\n";
+  EXPECT_NEAR(meanEnv, predicted, 0.3);
+  // Fig. 4's 17.2 dB is not reached on the real board with the equal 66 x 66 mm plate (a finding,
+  // docs/em-vaa.md): the model sits 3..6 dB below, by the plate and line terms above.
+  EXPECT_GT(17.2 - mean, 3.0);
+  EXPECT_LT(17.2 - mean, 6.0);
+}
+
+// The ground taper on the real board: beamwidths against q (the table in docs/em-vaa.md).
+TEST(VaaHawkeyeBoard, GroundTaperTable) {
+  double lastAz = 1e9, lastEl = 1e9;
+  for (double q : {0.0, 0.25, 0.5, 1.0}) {
+    const VaaSolver a0(hawkeyeBoard(), boardState(0, 178.4, q)), a1(hawkeyeBoard(), boardState(1, 178.4, q));
+    const ModulatedVaaSolver mod(a0, a1);
+    const double el = beamwidth10(mod, 0, Pol::VV, 0.05, 1.0), az = beamwidth10(mod, 90, Pol::HH, 0.05, 1.0);
+    const double gEl = cutGain(mod, a0.boardWidth(), a0.boardHeight(), 0, Pol::VV, 10, 60, 0.1).meanDbRaw;
+    const double gAz = cutGain(mod, a0.boardWidth(), a0.boardHeight(), 90, Pol::HH, 10, 60, 0.1).meanDbRaw;
+    std::cout << "| " << q << " | " << az << " | " << el << " | " << gAz << " / " << gEl << " / " << 0.5 * (gAz + gEl)
+              << " |\n";
+    EXPECT_LE(az, lastAz);
+    EXPECT_LE(el, lastEl);
+    lastAz = az;
+    lastEl = el;
+  }
+}
+
+// The measured phase spread (177..179.8 deg) costs at most 10 log10(sin^2(177/2)) = -3e-3 dB of
+// modulated power (Hawkeye Sec. 3.2: "3e-3 dB"): the model's modulated return follows.
+TEST(VaaHawkeyeBoard, ModulatorPhaseSpreadCostsThreeMillidB) {
+  const auto p = hawkeyeBoard();
+  const VaaSolver r0(p, boardState(0, 180.0)), r1(p, boardState(1, 180.0));
+  const VaaSolver w0(p, boardState(0, 177.0)), w1(p, boardState(1, 177.0));
+  const ModulatedVaaSolver ref(r0, r1), worst(w0, w1);
+  for (double th : {0.0, 30.0}) {
+    const double db = 10 * std::log10(sigma(worst, th, 0, Pol::VV) / sigma(ref, th, 0, Pol::VV));
+    const double hand = 10 * std::log10(std::pow(std::sin(degToRad(177.0) / 2), 2));
+    EXPECT_NEAR(db, hand, 1e-3) << "theta " << th << " deg";
+    EXPECT_GT(db, -4e-3);
+  }
+}
+
+// The 1.21 lambda0 row pitch in the static return: the short-to-matched self term
+// -Gamma_sc s_self (part of the matched structural mode, unmodulated) has its monostatic grating
+// lobe where 2 k pitch_y sin(theta) = 2 pi, sin(theta) = lambda0 / (2 pitch_y): 24.4 deg in the
+// yz-plane for 14.988 mm (the generic board's 10.152 mm: 37.9 deg). The self term's array
+// factor sum_i exp(2 j k y_i sin t) over 4 rows peaks there again (|AF| = 4 of 4).
+TEST(VaaHawkeyeBoard, RowPitchGratingLobeInTheSelfTerm) {
+  const VaaSolver s(hawkeyeBoard(), boardState(0));
+  const double lambda = kC0 / kF0, want = radToDeg(std::asin(lambda / (2 * s.layout().params.pitch_y)));
+  double best = 0, at = 0;
+  for (double th = 10; th <= 40; th += 0.05) {
+    const double v = std::norm(s.shortToMatched({degToRad(th), kPiT / 2}, std::nullopt, {kF0})[0][Pol::HH]);
+    if (v > best) best = v, at = th;
+  }
+  const double broadside = std::norm(s.shortToMatched({0.0, kPiT / 2}, std::nullopt, {kF0})[0][Pol::HH]);
+  std::cout << "[ VaaHawkeyeBoard ] self-term grating lobe at " << at << " deg (closed form " << want
+            << " deg), level " << 10 * std::log10(best / broadside) << " dB re broadside\n";
+  EXPECT_NEAR(at, want, 0.5);
+  EXPECT_NEAR(want, 24.4, 0.1);
+}
