@@ -855,7 +855,7 @@ TEST(VaaHawkeyeBoard, ModulatorPhaseSpreadCostsThreeMillidB) {
 // The 1.21 lambda0 row pitch in the static return: the short-to-matched self term
 // -Gamma_sc s_self (part of the matched structural mode, unmodulated) has its monostatic grating
 // lobe where 2 k pitch_y sin(theta) = 2 pi, sin(theta) = lambda0 / (2 pitch_y): 24.4 deg in the
-// yz-plane for 14.988 mm (the generic board's 10.152 mm: 37.9 deg). The self term's array
+// yz-plane for 14.988 mm (the generic board's 10.152 mm: 37.7 deg). The self term's array
 // factor sum_i exp(2 j k y_i sin t) over 4 rows peaks there again (|AF| = 4 of 4).
 TEST(VaaHawkeyeBoard, RowPitchGratingLobeInTheSelfTerm) {
   const VaaSolver s(hawkeyeBoard(), boardState(0));

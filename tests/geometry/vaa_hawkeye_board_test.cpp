@@ -34,6 +34,12 @@ Eigen::Vector2d toGerberMm(const VaaLayout& lay, const Eigen::Vector2d& tag, con
   return g0 + (tag - lay.board_lo) * 1e3;
 }
 
+double rectUnionArea(const std::vector<StripRect>& rects) {
+  double a = 0;
+  for (const Ring& r : rectUnionRings(rects)) a += ringArea(r);
+  return a;
+}
+
 }  // namespace
 
 TEST(HawkeyeBoard, OutlineMatchesTheGerberWithin0p1mm) {
@@ -113,6 +119,9 @@ TEST(HawkeyeBoard, LinesFollowThePapersLengthRule) {
 TEST(HawkeyeBoard, DrcClearancesAndAnnularRings) {
   const VaaLayout lay = vaaLayout(board());
   const DrcReport r = vaaDrc(lay);
+  std::cerr << "DRC: " << r.checked_pairs << " copper pairs, smallest clearance " << r.min_clearance * 1e3
+            << " mm, smallest annular ring " << r.min_annular_ring * 1e3 << " mm; network copper "
+            << rectUnionArea(lay.network) * 1e6 << " mm^2\n";
   for (const std::string& v : r.violations) ADD_FAILURE() << v;
   EXPECT_GT(r.checked_pairs, 0u);
   EXPECT_GE(r.min_annular_ring, 0.1e-3 - 1e-12);
