@@ -26,6 +26,10 @@
 // | copper_thickness       | m      | 35 um                                          | (0, 1 mm]                    |
 // | copper_density         | kg/m^3 | 8960                                           | (0, 30000]                   |
 // | margin                 | m      | 6 h (ground beyond the outermost copper)       | >= 0                         |
+// | feed_edge              | -      | "-y" (y-polarised)                             | "-y", "+x" (x-pol.; hawkeye) |
+// | mitre                  | -      | false (square bends in the Gerber)             | bool (Douville-James mitre)  |
+// | routing.style          | -      | "perimeter" (below)                            | "perimeter", "hawkeye"       |
+// | routing.*, modulators.*, bias.* | m / - | see geometry/vaa_board.cpp (Hawkeye's board)  | hawkeye routing only         |
 //
 // pitch: x needs pitch_x >= patch.width + line_spacing; y needs
 // pitch_y >= patch.length + n (line_width + line_spacing) + line_spacing (the n traces of a row
