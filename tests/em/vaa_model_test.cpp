@@ -871,3 +871,19 @@ TEST(VaaHawkeyeBoard, RowPitchGratingLobeInTheSelfTerm) {
   EXPECT_NEAR(at, want, 0.5);
   EXPECT_NEAR(want, 24.4, 0.1);
 }
+
+// The static return with the real board's PO structural mode (makeVaaTag mesh: patches, lines,
+// the 66 x 66 mm ground; ports shorted, turned matched): broadside co-pol (x: VV at phi = 0)
+// stays below the equal plate (the matched array absorbs part of the broadside wave), the
+// cross-polarised broadside (HH at phi = 0, which the patches do not receive) equals it to 0.5 dB.
+TEST(VaaHawkeyeBoard, StaticTotalWithPoStructuralMode) {
+  const auto params = hawkeyeBoard();
+  const PoSolver po(geometry::makeVaaTag(params), PoOptions{kC0 / kF0 / 8, 1});
+  const VaaSolver s(params, boardState(0), &po);
+  const double plate = platePo(s.boardWidth(), s.boardHeight(), kF0, 0, 0);
+  const double co = sigma(s, 0, 0, Pol::VV), cross = sigma(s, 0, 0, Pol::HH);
+  std::cout << "[ VaaHawkeyeBoard ] broadside static total: co-pol (x) " << 10 * std::log10(co) << " dBsm, other pol "
+            << 10 * std::log10(cross) << " dBsm, plate " << 10 * std::log10(plate) << " dBsm\n";
+  EXPECT_LT(co, plate);
+  EXPECT_PRED_FORMAT3(tagforge::test::nearDb, cross, plate, 0.5);
+}
