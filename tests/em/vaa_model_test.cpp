@@ -887,3 +887,29 @@ TEST(VaaHawkeyeBoard, StaticTotalWithPoStructuralMode) {
   EXPECT_LT(co, plate);
   EXPECT_PRED_FORMAT3(tagforge::test::nearDb, cross, plate, 0.5);
 }
+
+// The authors' uniform outer lanes (`length_rule: "as_routed"`) leave the outer pairs 0.18..0.20
+// lambda_g off the lambda_g grid of the inner ones (docs/geometry-vaa.md). At broadside the
+// modulated return then drops by |sum_k |T_k| e^{-j 2 pi dL_k / lambda_g}| / sum_k |T_k| (f0, the
+// lines' loss exp(-alpha L_k)); the model follows that closed form to 0.05 dB.
+TEST(VaaHawkeyeBoard, AsRoutedLanesCostThePhaseOfTheOuterPairs) {
+  auto p = hawkeyeBoard();
+  auto q = p;
+  q.board.pad_to_lambda_g = false;
+  const VaaSolver r0(p, boardState(0)), r1(p, boardState(1)), a0(q, boardState(0)), a1(q, boardState(1));
+  const ModulatedVaaSolver rule(r0, r1), routed(a0, a1);
+  const double model = 10 * std::log10(sigma(routed, 0, 0, Pol::VV) / sigma(rule, 0, 0, Pol::VV));
+  const double alpha = a0.lineAttenuation(kF0), lg = q.lambda_g;
+  Complex sumRouted = 0;
+  double sumRule = 0;
+  for (size_t k = 0; k < a0.layout().pairs.size(); ++k) {
+    const double L = a0.layout().pairs[k].line_length, Lr = r0.layout().pairs[k].line_length;
+    sumRouted += std::exp(-alpha * L) * std::polar(1.0, -2 * kPiT * (L - a0.layout().shortest) / lg);
+    sumRule += std::exp(-alpha * Lr);
+  }
+  const double hand = 20 * std::log10(std::abs(sumRouted) / sumRule);
+  std::cout << "[ VaaHawkeyeBoard ] as-routed lanes: broadside modulated return " << model << " dB vs the lambda_g rule"
+            << " (closed form " << hand << " dB)\n";
+  EXPECT_NEAR(model, hand, 0.05);
+  EXPECT_LT(model, -1.0);
+}

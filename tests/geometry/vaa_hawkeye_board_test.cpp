@@ -4,6 +4,7 @@
 // rings, closed fabrication solid). Docs: docs/geometry-vaa.md ("Hawkeye's board").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -208,4 +209,36 @@ TEST(HawkeyeBoard, FabCommandWritesTheDrillFile) {
   EXPECT_EQ(hits, 22u);
   EXPECT_NE(drl.find("T1C0.200000"), std::string::npos);
   fs::remove_all(dir);
+}
+
+// The authors' four left lanes (probe y = -32 mm of board_numbers.json) are uniformly 2.65 mm
+// apart: `length_rule: "as_routed"` puts tagforge's there (0.05 mm: the probe's step), while the
+// paper's lambda_g rule moves them outward (docs/geometry-vaa.md, "Finding"); both printed.
+TEST(HawkeyeBoard, LeftLanesAsRoutedMatchTheGerber) {
+  const Json n = numbers();
+  std::vector<double> want;
+  for (const Json& pr : n["probes"])
+    if (pr["line"].get<std::string>() == "y = -32")
+      for (const Json& run : pr["copper_mm"])
+        if (run[1].get<double>() < -45.0) want.push_back(0.5 * (run[0].get<double>() + run[1].get<double>()));
+  ASSERT_EQ(want.size(), 4u);
+  for (const bool asRouted : {true, false}) {
+    VaaTagParams p = board();
+    p.board.pad_to_lambda_g = !asRouted;
+    const VaaLayout lay = vaaLayout(p);
+    std::vector<double> got;
+    for (size_t k = 0; k < 4; ++k) {  // outer pairs (j0 = 0)
+      double xmin = 1e9;
+      for (const auto& v : lay.lines[k].centreline) xmin = std::min(xmin, v.x());
+      got.push_back(toGerberMm(lay, {xmin, 0.0}, n).x());
+    }
+    std::sort(got.begin(), got.end());
+    std::cerr << (asRouted ? "as_routed" : "lambda_g ") << " left lanes (mm):";
+    for (size_t k = 0; k < 4; ++k) std::cerr << " " << got[k] << " (Gerber " << want[k] << ")";
+    std::cerr << "; outer lengths - L_min in lambda_g:";
+    for (size_t k = 0; k < 4; ++k) std::cerr << " " << (lay.pairs[k].line_length - lay.shortest) / p.lambda_g;
+    std::cerr << "\n";
+    if (asRouted)
+      for (size_t k = 0; k < 4; ++k) EXPECT_NEAR(got[k], want[k], 0.05) << "lane " << k;
+  }
 }
