@@ -242,3 +242,18 @@ TEST(HawkeyeBoard, LeftLanesAsRoutedMatchTheGerber) {
       for (size_t k = 0; k < 4; ++k) EXPECT_NEAR(got[k], want[k], 0.05) << "lane " << k;
   }
 }
+
+// Substrate from the line: on RO4003C the Hammerstad-Wheeler 50-ohm width for the 8 mil
+// (0.203 mm) core is the Gerber's 0.45 mm line, and the paper's lambda_g = 7.56 mm lies between
+// the quasi-static guided wavelengths of that line at Rogers' design Dk 3.55 and process Dk 3.38
+// (the example gives width and lambda_g explicitly).
+TEST(HawkeyeBoard, EightMilSubstrateExplainsTheLineAndLambdaG) {
+  const double w = microstripWidth(50.0, 3.55, 0.203e-3);
+  const double lgDesign = guidedWavelength(24.125e9, 0.45e-3, 3.55, 0.203e-3);
+  const double lgProcess = guidedWavelength(24.125e9, 0.45e-3, 3.38, 0.203e-3);
+  std::cerr << "50-ohm width on 0.203 mm RO4003C: " << w * 1e3 << " mm (Gerber 0.45); lambda_g of 0.45 mm: "
+            << lgDesign * 1e3 << " mm (Dk 3.55) .. " << lgProcess * 1e3 << " mm (Dk 3.38), paper 7.56\n";
+  EXPECT_NEAR(w * 1e3, 0.45, 0.03);
+  EXPECT_LT(lgDesign, 7.56e-3);
+  EXPECT_GT(lgProcess, 7.56e-3);
+}
