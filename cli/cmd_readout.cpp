@@ -261,6 +261,8 @@ Action registerReadout(CLI::App& app) {
       if (!fo->capture.empty()) {
         auto cube = std::make_shared<readout::CaptureCube>(loadFskCapture(fo->capture, fo->captureFormat, fo->radarConfig, sc));
         trials = cube->frames;
+        // A real-sampled capture holds +f_r and -f_r in every tag line: fit both.
+        sc.processing.real_if = cube->real_sampled;
         io.source = [cube](int trial, size_t) { return readout::fskInterrogation(*cube, trial); };
       }
       const readout::FskRunResult res = readout::runFskScenario(sc, trials, fo->seed, io);

@@ -69,6 +69,7 @@ struct FskRadar {
   double rangeOfBeat(double f_hz) const; // R = f c / (2 S)
   double beatOfRange(double r_m) const;
   double maxRange() const;               // complex IF: f_s c / (2 S)
+  double maxRangeReal() const;           // real IF (the EVAL-TINYRAD's ADC): f_s c / (4 S), the Nyquist beat
   double idSpacingHz() const;            // 1 / (N T): the spacing of distinguishable f_m values
   double interrogationS() const;         // N T
 };
@@ -121,6 +122,11 @@ struct FskProcessParams {
   double detect_threshold_db = 12.0; // tag comb power over the median folded power
   double mobile_dispersion_hz = 1.4; // Hawkeye: >= 1.4 Hz spread marks a mobile tag
   int update_periods = 0;           // > 0: track f_r(t) in windows of this many periods
+  // The IF was sampled real (one ADC per channel, as the EVAL-TINYRAD's) and made analytic: every
+  // tag line then carries f_m + f_r and f_m - f_r equally, so one period holds +f_r and -f_r. The
+  // estimator fits both tones (+-f, f in (0, min(f_m, f_s/2 - f_m))) instead of one tone over the
+  // whole band, whose peak is +f_r or the mirror f_s - f_r with equal probability.
+  bool real_if = false;
 };
 
 struct FskTrackPoint {
@@ -132,7 +138,8 @@ struct FskTagEstimate {
   int id = -1;
   double fm_nominal_hz = 0.0;
   double fm_hz = 0.0;         // detected (with its fractional-bin refinement)
-  bool detected = false;
+  bool detected = false;      // comb above threshold AND a range inside the radar's unambiguous interval
+  bool out_of_range = false;  // the comb was there but the range lies outside [0, maximum range]
   double snr_db = 0.0;        // tag comb power over the noise bins' (per bin)
   double fr_hz = 0.0;
   double range_m = 0.0;

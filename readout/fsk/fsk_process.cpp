@@ -141,16 +141,23 @@ struct Work {
   FftBuf line;  // N_s
 };
 
-// Frequency (Hz, in [-1.5 f_s / N_s, f_s - 1.5 f_s / N_s)) of the tone in the one-period signals y (one per channel).
-double estimateTone(const std::vector<std::vector<cd>>& y, double fs, const FskProcessParams& params, Work& w) {
-  const int ns = int(y[0].size());
-  const int M = 4 * ns;
+// sum_q |FFT_{4 N_s}(y_q zero-padded)|^2: the coarse search grid (a quarter bin).
+std::vector<double> paddedPower(const std::vector<std::vector<cd>>& y, Work& w) {
+  const int ns = int(y[0].size()), M = 4 * ns;
   std::vector<double> pw(static_cast<size_t>(M), 0.0);
   for (const auto& yq : y) {
     for (int i = 0; i < M; ++i) w.pad[static_cast<size_t>(i)] = i < ns ? yq[static_cast<size_t>(i)] : cd(0, 0);
     fft(w.pad, M, FFTW_FORWARD);
     for (int i = 0; i < M; ++i) pw[static_cast<size_t>(i)] += std::norm(w.pad[static_cast<size_t>(i)]);
   }
+  return pw;
+}
+
+// Frequency (Hz, in [-1.5 f_s / N_s, f_s - 1.5 f_s / N_s)) of the tone in the one-period signals y (one per channel).
+double estimateTone(const std::vector<std::vector<cd>>& y, double fs, const FskProcessParams& params, Work& w) {
+  const int ns = int(y[0].size());
+  const int M = 4 * ns;
+  const std::vector<double> pw = paddedPower(y, w);
   const int i0 = int(std::max_element(pw.begin(), pw.end()) - pw.begin());
   double f = i0 * fs / M;
   if (f >= fs - 1.5 * fs / ns) f -= fs;  // beats in [-1.5 bins, f_s - 1.5 bins)
@@ -191,6 +198,88 @@ double estimateTone(const std::vector<std::vector<cd>>& y, double fs, const FskP
     if (std::abs(step) < 1e-10 * bin) break;
   }
   return f;
+}
+
+// Real IF: the one period holds a e^{+j 2 pi f t} + b e^{-j 2 pi f t} (f = f_r; a, b free). The
+// least-squares fit of both tones for a given f leaves the concentrated power
+//   F(f) = sum_q [n (|Y+|^2 + |Y-|^2) - 2 d Re(conj(Y+) Y-)] / (n^2 - d^2),
+// Y+- = DTFT(y_q, +-f) (centred), d = sin(n w) / sin(w), w = 2 pi f / f_s (the Gram term of the two
+// centred tones); its maximum over f in [f_lo, f_hi] is the joint ML estimate. Coarse: the 4x
+// zero-padded power at +f plus -f; Paper: the (paper_pad N_s) grid of that sum; Refined: golden
+// section on F within one coarse step. Returns f and, per channel, the fitted (a, b).
+struct TwoTone {
+  double f = 0.0;
+  std::vector<cd> a, b;
+  double fitted_energy = 0.0;  // sum_q of the fit's energy v^H G^-1 v
+};
+TwoTone twoToneFit(const std::vector<std::vector<cd>>& y, double f, double fs) {
+  const int ns = int(y[0].size());
+  const double w = kTwoPi * f / fs, n = ns;
+  const double sw = std::sin(w);
+  const double d = std::abs(sw) < 1e-300 ? n : std::sin(n * w) / sw;
+  const double det = std::max(n * n - d * d, 1e-12 * n * n);
+  TwoTone t;
+  t.f = f;
+  for (const auto& yq : y) {
+    const cd yp = dtft(yq, f, fs), ym = dtft(yq, -f, fs);
+    t.fitted_energy += (n * (std::norm(yp) + std::norm(ym)) - 2.0 * d * std::real(std::conj(yp) * ym)) / det;
+    t.a.push_back((n * yp - d * ym) / det);
+    t.b.push_back((n * ym - d * yp) / det);
+  }
+  return t;
+}
+
+TwoTone estimateToneReal(const std::vector<std::vector<cd>>& y, double fs, double fLo, double fHi,
+                         const FskProcessParams& params, Work& w) {
+  const int ns = int(y[0].size());
+  const int M = 4 * ns;
+  const std::vector<double> pw = paddedPower(y, w);
+  const double g = fs / M;
+  const int i0 = std::max(1, int(std::ceil(fLo / g))), i1 = std::min(M / 2, int(std::floor(fHi / g)));
+  int best = i0;
+  double bestP = -1.0;
+  for (int i = i0; i <= i1; ++i) {
+    const double p = pw[static_cast<size_t>(i)] + pw[static_cast<size_t>(M - i)];
+    if (p > bestP) {
+      bestP = p;
+      best = i;
+    }
+  }
+  double lo = std::max(fLo, (best - 1) * g), hi = std::min(fHi, (best + 1) * g);
+  if (!(hi > lo)) return twoToneFit(y, std::clamp(best * g, fLo, fHi), fs);
+  if (params.estimator == FrEstimator::Paper) {
+    // The zero-padded spectrum's grid: the paper reads the two peaks +-f_r off it.
+    const double gp = fs / (double(params.paper_pad) * ns);
+    double bf = best * g, bp = -1.0;
+    for (long long i = (long long)std::ceil(lo / gp); double(i) * gp <= hi; ++i) {
+      double p = 0.0;
+      for (const auto& yq : y) p += std::norm(dtft(yq, double(i) * gp, fs)) + std::norm(dtft(yq, -double(i) * gp, fs));
+      if (p > bp) {
+        bp = p;
+        bf = double(i) * gp;
+      }
+    }
+    return twoToneFit(y, bf, fs);
+  }
+  constexpr double kPhi = 0.6180339887498949;
+  double x1 = hi - kPhi * (hi - lo), x2 = lo + kPhi * (hi - lo);
+  double f1 = twoToneFit(y, x1, fs).fitted_energy, f2 = twoToneFit(y, x2, fs).fitted_energy;
+  for (int it = 0; it < 60 && hi - lo > 1e-9 * g; ++it) {
+    if (f1 < f2) {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + kPhi * (hi - lo);
+      f2 = twoToneFit(y, x2, fs).fitted_energy;
+    } else {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - kPhi * (hi - lo);
+      f1 = twoToneFit(y, x1, fs).fitted_energy;
+    }
+  }
+  return twoToneFit(y, 0.5 * (lo + hi), fs);
 }
 
 }  // namespace
@@ -443,22 +532,60 @@ std::vector<FskTagEstimate> processInterrogation(const FskRadar& radar, const st
       }
     for (int q = 0; q < Q; ++q)
       for (int n = 0; n < ns; ++n) y[static_cast<size_t>(q)][static_cast<size_t>(n)] = u[static_cast<size_t>(kMaxBand)][static_cast<size_t>(q)][static_cast<size_t>(n)] / double(L);
-    const double fPeak = estimateTone(y, fs, params, work);
-    e.fr_hz = fPeak - delta * binHz;
-    e.range_m = radar.rangeOfBeat(e.fr_hz);
-    // Per-sample SNR of the one period: the fitted tone's |A_q|^2 over the residual variance
-    // (sum |y|^2 - N_s |A|^2 is the residual energy of the least-squares tone at f), all channels.
     e.rx_phasor.resize(static_cast<size_t>(Q));
     double sig = 0.0, res = 0.0;
-    for (int q = 0; q < Q; ++q) {
-      const cd A = dtft(y[static_cast<size_t>(q)], fPeak, fs) / double(ns);
-      e.rx_phasor[static_cast<size_t>(q)] = A;
-      double ey = 0.0;
-      for (const cd& v : y[static_cast<size_t>(q)]) ey += std::norm(v);
-      sig += std::norm(A) / Q;
-      res += std::max(ey - ns * std::norm(A), 0.0);
+    // The beats this IF can hold unambiguously: complex [0, f_s); real (+-f_r around f_m, both
+    // inside the analytic half band) (0, min(f_m, f_s/2 - f_m)).
+    const double fmDet = e.fm_hz > 0.0 ? e.fm_hz : nominal_fm_hz[i];
+    const double realHi = std::min(fmDet, 0.5 * fs - fmDet);
+    if (params.real_if) {
+      // Both tones sit at delta bins + -f_r: shift by -delta first so that they are symmetric.
+      const cd rot = std::polar(1.0, -kTwoPi * delta * binHz / fs);
+      for (int q = 0; q < Q; ++q) {
+        cd z(1.0, 0.0);
+        for (int n = 0; n < ns; ++n) {
+          y[static_cast<size_t>(q)][static_cast<size_t>(n)] *= z;
+          z *= rot;
+        }
+      }
+      const double binR = fs / ns;
+      if (!(realHi > 0.5 * binR)) {
+        e.detected = false;
+        e.out_of_range = true;
+        continue;
+      }
+      const TwoTone tt = estimateToneReal(y, fs, 0.25 * binR, realHi, params, work);
+      e.fr_hz = tt.f;
+      e.range_m = radar.rangeOfBeat(e.fr_hz);
+      for (int q = 0; q < Q; ++q) {
+        const size_t sq = static_cast<size_t>(q);
+        e.rx_phasor[sq] = tt.a[sq];
+        sig += (std::norm(tt.a[sq]) + std::norm(tt.b[sq])) / Q;
+        for (const cd& v : y[sq]) res += std::norm(v);
+      }
+      res = std::max(res - tt.fitted_energy, 0.0);
+      // A peak at the edge of the window is a beat outside it (aliased or beyond the maximum range).
+      if (tt.f >= realHi - 0.5 * binR) e.out_of_range = true;
+    } else {
+      const double fPeak = estimateTone(y, fs, params, work);
+      e.fr_hz = fPeak - delta * binHz;
+      e.range_m = radar.rangeOfBeat(e.fr_hz);
+      // Per-sample SNR of the one period: the fitted tone's |A_q|^2 over the residual variance
+      // (sum |y|^2 - N_s |A|^2 is the residual energy of the least-squares tone at f), all channels.
+      for (int q = 0; q < Q; ++q) {
+        const cd A = dtft(y[static_cast<size_t>(q)], fPeak, fs) / double(ns);
+        e.rx_phasor[static_cast<size_t>(q)] = A;
+        double ey = 0.0;
+        for (const cd& v : y[static_cast<size_t>(q)]) ey += std::norm(v);
+        sig += std::norm(A) / Q;
+        res += std::max(ey - ns * std::norm(A), 0.0);
+      }
+      // The band is [-1.5, N_s - 1.5) bins: beats within half a bin below 0 are a tag at the radar
+      // seen through noise; further below is the top of the band wrapped (no range).
+      if (e.range_m < -0.5 * radar.rangeOfBeat(fs / ns)) e.out_of_range = true;
     }
-    const double sigma2 = std::max(res / (double(Q) * (ns - 2)), 1e-300);
+    if (e.out_of_range) e.detected = false;
+    const double sigma2 = std::max(res / (double(Q) * (ns - (params.real_if ? 4 : 2))), 1e-300);
     double snrPs = sig > 0.0 ? sig / sigma2 : 1e-30;  // per sample and channel
     if (!(std::isfinite(snrPs) && snrPs > 1e-30)) snrPs = sig > 0.0 ? 1e30 : 1e-30;
     const double snrLin = Q * ns * snrPs;                // the tone's integrated SNR, all channels
@@ -516,7 +643,19 @@ std::vector<FskTagEstimate> processInterrogation(const FskRadar& radar, const st
             }
           }
         }
-        f[w] = estimateTone(yw, fs, params, work) - delta * binHz;
+        if (params.real_if) {
+          const cd rot = std::polar(1.0, -kTwoPi * delta * binHz / fs);
+          for (auto& yq : yw) {
+            cd z(1.0, 0.0);
+            for (cd& v : yq) {
+              v *= z;
+              z *= rot;
+            }
+          }
+          f[w] = estimateToneReal(yw, fs, 0.25 * fs / ns, realHi, params, work).f;
+        } else {
+          f[w] = estimateTone(yw, fs, params, work) - delta * binHz;
+        }
       }
       return f;
     };

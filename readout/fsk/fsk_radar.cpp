@@ -30,6 +30,7 @@ double FskRadar::wavelength() const { return kC / centreFrequency(); }
 double FskRadar::rangeOfBeat(double f) const { return f * kC / (2.0 * slope()); }
 double FskRadar::beatOfRange(double r) const { return 2.0 * r * slope() / kC; }
 double FskRadar::maxRange() const { return rangeOfBeat(sample_rate_hz); }
+double FskRadar::maxRangeReal() const { return rangeOfBeat(0.5 * sample_rate_hz); }
 double FskRadar::idSpacingHz() const { return 1.0 / (chirps * period_s); }
 double FskRadar::interrogationS() const { return chirps * period_s; }
 

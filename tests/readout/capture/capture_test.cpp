@@ -455,3 +455,93 @@ TEST_F(Capture, TiFrameCountFromTheFileSize) {
   const std::string msg = errorOf([&] { readTiCapture(path("g.bin"), cfg, TiLayout::Xwr16xx); });
   EXPECT_NE(msg.find("size 94 bytes is not a whole number of frames of 32 bytes"), std::string::npos) << msg;
 }
+
+// ---- FSK captures end to end (synthesis -> TinyRad MAT-file -> reader -> processing)
+namespace {
+
+// The paper's outdoor settings (Hawkeye Sec. 5: 8192 samples per chirp at 1 MHz) with fewer chirps:
+// the mirror ambiguity and the two-tone fit depend on one period's N_s samples, not on N (which
+// only sets the ID spacing and the integration gain).
+FskRadar shortOutdoor(int chirps) {
+  FskRadar r = fskRadarPreset("tinyrad-outdoor");
+  r.chirps = chirps;
+  return r;
+}
+
+struct CaptureRead {
+  FskTagEstimate e;
+  double truth = 0.0;
+};
+
+// One tag (-10 dBsm, on/off keying) at `range` with clutter, written as a real or complex TinyRad
+// capture, read back and processed as the CLI does (real_if from the file).
+CaptureRead readBack(const std::string& file, const FskRadar& radar, double range, double fm, uint64_t seed, bool real) {
+  FskTag tag;
+  tag.fm_hz = std::round(fm / radar.idSpacingHz()) * radar.idSpacingHz();
+  tag.s1 = std::sqrt(0.1);
+  tag.position = Eigen::Vector3d(0.0, 0.0, range);
+  FskSynthOptions o;
+  o.seed = seed;
+  const auto iq = synthesizeInterrogation(radar, {tag}, {{Eigen::Vector3d(0.3, 0.0, 0.7 * range), 1.0}}, o);
+  CaptureCube cube;
+  cube.if_sign = +1;
+  appendFskInterrogation(cube, iq, radar.chirps);
+  writeTinyradCapture(file, cube, radar, real);
+  const CaptureCube back = readTinyradCapture(file, radar);
+  EXPECT_EQ(back.real_sampled, real);
+  FskProcessParams p;
+  p.real_if = back.real_sampled;
+  CaptureRead out;
+  out.e = processInterrogation(radar, fskInterrogation(back, 0), {tag.fm_hz}, p)[0];
+  out.truth = range;
+  return out;
+}
+
+}  // namespace
+
+// Issue 19's failure: a real-IF capture holds +f_r and -f_r equally after f_m removal; a one-tone
+// search over the whole band returned the mirror f_s - f_r (4.9 km for a tag at 5 m) for about half
+// the seeds. 20 seeds: every one reads 5 m (within 5 CRB + 0.1 mm) and none exceeds the real IF's
+// maximum range f_s c / (4 S).
+TEST_F(Capture, RealTinyradCaptureNeverReadsTheMirrorRange) {
+  const FskRadar radar = shortOutdoor(8);
+  int mirrors = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const CaptureRead r = readBack(path("m.mat"), radar, 5.0, 150e3, seed, true);
+    EXPECT_TRUE(r.e.detected) << "seed " << seed;
+    EXPECT_LE(r.e.range_m, radar.maxRangeReal()) << "seed " << seed;
+    if (r.e.range_m > 100.0) ++mirrors;
+    EXPECT_LT(std::abs(r.e.range_m - r.truth), 5.0 * r.e.crb_range_m + 1e-4)
+        << "seed " << seed << ": read " << r.e.range_m << " m, truth " << r.truth << " m, CRB " << r.e.crb_range_m << " m";
+  }
+  EXPECT_EQ(mirrors, 0);
+}
+
+// Real and complex captures at several ranges and seeds read the tag's range; the real IF's error
+// stays within 5 CRB + 0.1 mm (the CRB of the two-tone fit's SNR), as does the complex IF's.
+// 0.4 m puts +-f_r 1.3 bins apart (overlapping main lobes: the joint fit resolves them).
+TEST_F(Capture, RealAndComplexTinyradCapturesReadTheRange) {
+  const FskRadar radar = shortOutdoor(8);
+  for (bool real : {true, false})
+    for (double range : {0.4, 5.0, 37.0})
+      for (uint64_t seed : {3u, 4u}) {
+        const CaptureRead r = readBack(path("e.mat"), radar, range, 150e3, seed, real);
+        EXPECT_TRUE(r.e.detected) << (real ? "real" : "complex") << " range " << range << " seed " << seed;
+        EXPECT_LT(std::abs(r.e.range_m - r.truth), 5.0 * r.e.crb_range_m + 1e-4)
+            << (real ? "real" : "complex") << " seed " << seed << ": read " << r.e.range_m << " m, truth " << r.truth
+            << " m, CRB " << r.e.crb_range_m << " m";
+      }
+}
+
+// A tag whose beat exceeds what a real IF can hold (f_r > f_s/2 - f_m: the indoor preset's 32-sample
+// chirp at 52 kHz/m with f_m = 300 kHz holds 3.8 m) is "not detected", never a range.
+TEST_F(Capture, RealCaptureBeyondItsMaximumRangeIsNotDetected) {
+  FskRadar radar = fskRadarPreset("tinyrad");
+  radar.chirps = 64;
+  const CaptureRead in = readBack(path("i.mat"), radar, 2.0, 300e3, 1, true);
+  EXPECT_TRUE(in.e.detected);
+  EXPECT_LT(std::abs(in.e.range_m - 2.0), 5.0 * in.e.crb_range_m + 1e-4) << in.e.range_m;
+  const CaptureRead out = readBack(path("o.mat"), radar, 6.0, 300e3, 1, true);
+  EXPECT_FALSE(out.e.detected) << "read " << out.e.range_m << " m for a tag at 6 m";
+  EXPECT_TRUE(!out.e.detected || out.e.range_m <= radar.maxRangeReal());
+}
