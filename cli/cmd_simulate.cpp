@@ -2,8 +2,8 @@
 //   slant (INPUT: cr_array_tag spec or design.json): --at R,THETA,PHI [--radar R.json] [--scene S.json]
 //     [--cr-map MAP.csv] [--rays-per-lambda 10] [--direct-sbr] [--frames 32] [--seed 1]
 //     [--ti-layout xwr16xx|xwr14xx] [--real]; formats ti (DCA1000 .bin + mmWave CLI .cfg) and neutral
-//   fsk (INPUT: fsk scenario JSON with one radar): [--frames 1] (interrogations) [--seed 1] [--real];
-//     formats tinyrad (EVAL-TINYRAD MAT-file) and neutral
+//   fsk (INPUT: fsk scenario JSON with one radar): [--frames 1] (interrogations) [--seed 1] [--complex];
+//     formats tinyrad (EVAL-TINYRAD MAT-file: real IF as the board's ADC gives it, unless --complex) and neutral
 // Writes the simulated IF exactly as `tagforge readout slant|fsk` synthesizes it for the same
 // options and seed (frame f uses the same noise seed), so `readout ... --capture FILE` decodes it
 // like the direct run; the direct run's result is printed as well. Formats: docs/readout-capture.md.
@@ -42,7 +42,7 @@ Action registerSimulate(CLI::App& app) {
     SlantArgs slant;
     std::string output, format, configOut, tiLayout;
     int frames = 0;
-    bool real = false, json = false;
+    bool real = false, complex = false, json = false;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* cmd = app.add_subcommand("simulate", "Write simulated radar IF as a capture file (TI DCA1000, EVAL-TINYRAD MAT, neutral .npy)");
@@ -60,7 +60,8 @@ Action registerSimulate(CLI::App& app) {
   cmd->add_option("--rays-per-lambda", o->slant.raysPerLambda, "Slant: SBR density for the CR unit (default 10)")->check(CLI::Range(1.0, 100.0));
   cmd->add_flag("--direct-sbr", o->slant.directSbr, "Slant: tags from a direct SBR run of the whole tag mesh");
   cmd->add_option("--ti-layout", o->tiLayout, "TI: xwr16xx (default; also xWR18xx/68xx) or xwr14xx");
-  cmd->add_flag("--real", o->real, "TI and tinyrad: write the real IF (real sampling) instead of complex I/Q");
+  cmd->add_flag("--real", o->real, "TI: write the real IF (real sampling) instead of complex I/Q (tinyrad: the default)");
+  cmd->add_flag("--complex", o->complex, "tinyrad: write complex I/Q instead of the board's real IF");
   cmd->add_flag("--json", o->json, "Print a summary as one JSON object on stdout");
   return [o]() -> int {
     std::string fmt = o->format;
@@ -75,6 +76,8 @@ Action registerSimulate(CLI::App& app) {
       throw InputError("--format", "", "expected ti, tinyrad or neutral, got \"" + fmt + "\"");
     if (o->real && fmt == "neutral") throw InputError("--real", "", "applies to the ti and tinyrad formats (the neutral cube is complex)");
     if (!o->tiLayout.empty() && fmt != "ti") throw InputError("--ti-layout", "", "applies to --format ti");
+    if (o->complex && fmt != "tinyrad") throw InputError("--complex", "", "applies to --format tinyrad (ti is complex unless --real)");
+    if (o->complex && o->real) throw InputError("--complex", "", "give either --real or --complex");
     if (fmt == "tinyrad" && !o->configOut.empty())
       throw InputError("--radar-config-out", "", "a TinyRad capture has no separate configuration (the scenario is its radar)");
     const std::string configOut = !o->configOut.empty() ? o->configOut
@@ -157,7 +160,7 @@ Action registerSimulate(CLI::App& app) {
       const int trials = o->frames > 0 ? o->frames : 1;
       const readout::FskRunResult res = readout::runFskScenario(sc, trials, o->slant.seed, io);
       if (fmt == "tinyrad") {
-        readout::writeTinyradCapture(o->output, cube, radar, o->real);
+        readout::writeTinyradCapture(o->output, cube, radar, !o->complex);
       } else {
         readout::NeutralSidecar side;
         side.engine = "fsk";
@@ -168,7 +171,7 @@ Action registerSimulate(CLI::App& app) {
       summary["engine"] = "fsk";
       summary["frames"] = cube.frames;
       summary["if_sign"] = cube.if_sign;
-      summary["real_sampled"] = o->real;
+      summary["real_sampled"] = fmt == "tinyrad" && !o->complex;
       summary["detected"] = res.detected;
       summary["total"] = res.total;
       log::info("simulate: wrote " + std::to_string(cube.frames) + " interrogations of " + std::to_string(cube.chirps) + " chirps x " +

@@ -13,7 +13,7 @@ TAG=examples/millisign_8bit.json
 AT="--at 12.6,45,0"
 "$TAGFORGE" simulate "$TAG" $AT --frames 4 --seed 2 --write-capture "$OUT/millisign.bin" --format ti
 "$TAGFORGE" simulate "$TAG" $AT --frames 4 --seed 2 --write-capture "$OUT/millisign.npy"
-"$TAGFORGE" simulate examples/fsk_range_angle.json --seed 3 --write-capture "$OUT/range_angle.mat"
+"$TAGFORGE" simulate examples/fsk_range_angle.json --seed 3 --write-capture "$OUT/range_angle.mat" --complex  # 8 m tags: beyond the real IF around their f_m
 "$TAGFORGE" readout slant "$TAG" $AT --frames 4 --seed 2                       # direct
 "$TAGFORGE" readout slant "$TAG" $AT --capture "$OUT/millisign.bin" --radar-config "$OUT/millisign.cfg"
 "$TAGFORGE" readout slant "$TAG" $AT --capture "$OUT/millisign.npy"

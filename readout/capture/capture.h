@@ -125,9 +125,10 @@ void writeTiCapture(const std::string& bin_path, const std::string& cfg_path, co
                     TiConfig cfg, TiLayout layout);
 
 // ---- EVAL-TINYRAD (capture_tinyrad.cpp)
-// MAT-file variable "Data": 2 header rows (1: chirp counter, 2: RX channel, 1-based), then the
-// samples of one chirp per column, 4 columns (RX1..RX4) per chirp, chirps in time order; double,
-// real (the board's ADC) or complex. Optional scalars written by tagforge and checked on reading:
+// MAT-file variable "Data": 2 header rows (1: time in s at the end of the chirp, so the last
+// entry is the total time; 2: RX channel, 1-based), then the samples of one chirp per column,
+// 4 columns (RX1..RX4) per chirp, chirps in time order; double, real (the board's ADC: what
+// `tagforge simulate` writes by default) or complex. Optional scalars written by tagforge and checked on reading:
 // fStrt, fStop, TRampUp (s), fs (Hz), N (samples per chirp), NrChn.
 inline constexpr int kTinyradChannels = 4;
 // Reads a capture for `radar` (the scenario's): rows must be samplesPerChirp() + 2, columns a

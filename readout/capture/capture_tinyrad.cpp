@@ -1,7 +1,8 @@
 // Analog Devices EVAL-TINYRAD captures as its MATLAB tooling saves them: a MAT-file (v5; v7.3 via
 // libmatio's HDF5 support) with a matrix `Data` of BrdGetData() blocks side by side:
-//   rows:    2 header rows (1: chirp counter, 2: RX channel number; ignored on reading), then the
-//            N_s samples of one chirp;
+//   rows:    2 header rows (1: time in s at the end of the chirp, so Data(1,end) is the capture's
+//            total time, as the Hawkeye authors' HawkeyeSuperResolution.m reads it; 2: RX channel
+//            number; both ignored on reading), then the N_s samples of one chirp;
 //   columns: one per RX channel and chirp, 4 columns (RX1..RX4) per chirp, chirps in time order;
 //            `chirps` consecutive chirps (the scenario radar's N) make one interrogation, more
 //            interrogations follow (trials).
@@ -156,8 +157,10 @@ void writeTinyradCapture(const std::string& path, const CaptureCube& cube, const
     for (int k = 0; k < N; ++k)
       for (int l = 0; l < kTinyradChannels; ++l) {
         const size_t col = (size_t(f) * N + size_t(k)) * kTinyradChannels + size_t(l);
-        re[col * rows] = double(f) * N + k + 1;  // chirp counter
-        re[col * rows + 1] = l + 1;              // RX channel
+        // Row 1: the time (s) at the end of this chirp from the capture's start, so that its last
+        // entry is the total time the authors' script reads (Data(1,end)); row 2: the RX channel.
+        re[col * rows] = (double(f) * N + k + 1) * radar.period_s;
+        re[col * rows + 1] = l + 1;
         if (l >= cube.channels) continue;        // the board's unused channels: zeros
         for (int n = 0; n < ns; ++n) {
           cf x = cube.at(f, k, l, n);

@@ -33,10 +33,10 @@ using cd = std::complex<double>;
 // ---- fsk_radar.cpp
 // | key (JSON)       | field           | unit | default (tinyrad)     | valid range               |
 // |------------------|-----------------|------|-----------------------|---------------------------|
-// | preset           | -               | -    | -                     | "tinyrad" | "tinyrad-outdoor" |
+// | preset           | -               | -    | -                     | "tinyrad" | "tinyrad-outdoor" | "tinyrad-hawkeye" |
 // | start_frequency  | f_start_hz      | Hz   | 24.0 GHz              | [1 GHz, 1 THz]            |
 // | bandwidth        | bandwidth_hz    | Hz   | 250 MHz               | (0, 10 GHz]               |
-// | chirp_period     | period_s        | s    | 32 us (outdoor 8.192 ms) | (0, 1 s]               |
+// | chirp_period     | period_s        | s    | 32 us (outdoor 8.192 ms, hawkeye 8.191 ms) | (0, 1 s]  |
 // | sample_rate      | sample_rate_hz  | Hz   | 1 MHz                 | (0, 1 GHz]; period * rate integer |
 // | chirps           | chirps          | -    | 1025 (outdoor 2048)   | 2 .. 1e6                  |
 // | tx_power         | tx_power_w      | W    | 8 dBm                 | (0, 10 W]                 |

@@ -7,6 +7,8 @@
 // "tinyrad-outdoor": T = 8.192 ms with 8192 samples per chirp at 1 MHz (Hawkeye 5.2), N = 2048
 // (a 16.8 s interrogation; IDs 0.06 Hz apart), S = 30.5 GHz/s, 203 Hz per metre, maximum range
 // 4.9 km at complex sampling; the long chirp trades update rate for range.
+// "tinyrad-hawkeye": the same with N_s = 8191 (T = 8.191 ms), the sample count the authors'
+// published script indexes (see the preset).
 // Antenna gains (13 dBi patch arrays) and the noise figure (12 dB) are assumptions for the
 // EV-TINYRAD24G's 4-patch arrays and its ADF5901/ADF5904 chain.
 #include <cmath>
@@ -34,7 +36,7 @@ double FskRadar::maxRangeReal() const { return rangeOfBeat(0.5 * sample_rate_hz)
 double FskRadar::idSpacingHz() const { return 1.0 / (chirps * period_s); }
 double FskRadar::interrogationS() const { return chirps * period_s; }
 
-std::vector<std::string> fskRadarPresetNames() { return {"tinyrad", "tinyrad-outdoor"}; }
+std::vector<std::string> fskRadarPresetNames() { return {"tinyrad", "tinyrad-outdoor", "tinyrad-hawkeye"}; }
 
 FskRadar fskRadarPreset(const std::string& name) {
   FskRadar r;
@@ -48,7 +50,17 @@ FskRadar fskRadarPreset(const std::string& name) {
     r.chirps = 2048;
     return r;
   }
-  throw std::invalid_argument("unknown fsk radar preset \"" + name + "\"; known: \"tinyrad\", \"tinyrad-outdoor\"");
+  if (name == "tinyrad-hawkeye") {
+    // Hawkeye Sec. 5's default set-up as the authors' HawkeyeSuperResolution.m reads it: 1 TX,
+    // 1 RX, 2048 chirps; the script's index arithmetic (8 * 8192 / (N + 1) bins) needs N + 1 a
+    // power of two, so its files hold N = 8191 samples per chirp (docs/readout-capture.md); the
+    // "8192 samples per chirp" of the paper is that setting. T = N / f_s = 8.191 ms.
+    r.period_s = 8.191e-3;
+    r.chirps = 2048;
+    return r;
+  }
+  throw std::invalid_argument("unknown fsk radar preset \"" + name +
+                              "\"; known: \"tinyrad\", \"tinyrad-outdoor\", \"tinyrad-hawkeye\"");
 }
 
 FskRadar parseFskRadar(ObjectReader& r) {

@@ -114,9 +114,12 @@ TEST_F(CaptureCli, FskCapturesLocalizeAsTheDirectRun) {
   const Json direct = runJson("readout fsk " + kFsk + " --seed 3");
   ASSERT_EQ(direct["detected"], 2);
   for (const std::string name : {"f.mat", "f.npy"}) {
-    const Json sim = runJson("simulate " + kFsk + " --seed 3 --write-capture " + p(name));
+    // Complex I/Q: the example's tags at 6.7 and 8.2 m beat beyond what the board's real IF holds
+    // around their f_m (tests/readout/capture covers real captures).
+    const std::string cx = name == "f.mat" ? " --complex" : "";
+    const Json sim = runJson("simulate " + kFsk + " --seed 3 --write-capture " + p(name) + cx);
     // Deterministic: the same seed writes the same bytes.
-    runJson("simulate " + kFsk + " --seed 3 --write-capture " + p("again_" + name));
+    runJson("simulate " + kFsk + " --seed 3 --write-capture " + p("again_" + name) + cx);
     EXPECT_EQ(slurp(p(name)), slurp(p("again_" + name))) << name;
     EXPECT_EQ(sim["detected"], 2);
     const Json cap = runJson("readout fsk " + kFsk + " --capture " + p(name));
