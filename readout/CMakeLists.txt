@@ -18,6 +18,7 @@ add_library(tagforge_readout
   slant/direct.cpp
   fsk/fsk_radar.cpp
   fsk/fsk_synth.cpp
+  fsk/fsk_impairments.cpp
   fsk/fsk_process.cpp
   fsk/localize.cpp
   fsk/fsk_scenario.cpp

@@ -87,6 +87,7 @@ tagforge_add_tests(tagforge_tests_readout
     readout/fsk/fsk_process_test.cpp
     readout/fsk/localize_test.cpp
     readout/fsk/fsk_scenario_test.cpp
+    readout/fsk/fsk_impairments_test.cpp
     readout/sar/sar_test.cpp)
 
 # ---- [report] tests (report/) ----

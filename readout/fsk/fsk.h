@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 
 #include "core/json_reader.h"
+#include "readout/fsk/fsk_impairments.h"
 
 namespace tagforge::readout {
 
@@ -46,6 +47,7 @@ using cd = std::complex<double>;
 // | position         | position        | m    | [0, 0, 0]             | radar's phase centre, world |
 // | boresight        | boresight       | -    | [0, 0, 1]             | unit vector, world          |
 // | array_axis       | array_axis      | -    | [1, 0, 0]             | unit, normal to boresight   |
+// | impairments      | impairments     | -    | "none"                | "none" | "hawkeye" | object (fsk_impairments.h) |
 struct FskRadar {
   std::string name = "custom";
   double f_start_hz = 24.0e9;
@@ -61,6 +63,7 @@ struct FskRadar {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d boresight = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d array_axis = Eigen::Vector3d::UnitX();
+  FskImpairments impairments;  // "none": the ideal chain
 
   int samplesPerChirp() const;           // N_s = T f_s (rounded; validated integer)
   double slope() const;                  // S = B / T
@@ -90,6 +93,9 @@ struct FskTag {
                                   // 0: the exact sampled square wave (all harmonics, aliased)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s (constant over the interrogation)
+  double delay_offset_m = 0.0;    // the board's range offset (PCB / soldering; Hawkeye Sec. 5)
+  cd blockage = 1.0;              // two-way transmission of sheets between radar and tag (T^2)
+  double blockage_delay_s = 0.0;  // their two-way excess delay
   double actualFm() const { return fm_hz * (1.0 + 1e-6 * (ppm + ppm_per_k * delta_t_k)); }
 };
 
@@ -117,7 +123,9 @@ enum class FrEstimator { Paper, Refined };
 struct FskProcessParams {
   FrEstimator estimator = FrEstimator::Refined;
   int paper_pad = 128;              // the paper's T_pad / T
-  bool fm_elimination = true;       // detect f_m on the fly (false: trust the nominal f_m)
+  bool fm_elimination = true;       // detect f_m on the fly (false: trust the nominal f_m's comb lines)
+  bool fm_baseline = false;         // Hawkeye Fig. 20's "without f_m elimination": locate the tag's comb but remove
+                                    // the nominal f_m, so an oscillator offset df_m reads as df_m c T / (2 B) of range
   double search_ppm = 1000.0;       // search window around a nominal f_m (ppm of f_m)
   double detect_threshold_db = 12.0; // tag comb power over the median folded power
   double mobile_dispersion_hz = 1.4; // Hawkeye: >= 1.4 Hz spread marks a mobile tag

@@ -482,7 +482,8 @@ std::vector<FskTagEstimate> processInterrogation(const FskRadar& radar, const st
     const double betaNom = nominal_fm_hz[i] / binHz;
     long long bm = nomBin[i];
     double delta = betaNom - double(bm);
-    if (params.fm_elimination) {
+    if (params.fm_elimination || params.fm_baseline) {
+      // (fm_baseline: the comb is located, but the nominal f_m is what gets removed, below.)
       // Search window: +-search_ppm, kept clear of other tags' nominal lines and within +-N/2; the
       // strongest line pair's offset, or among the local maxima of M within 3 dB of it the one
       // nearest the nominal (the -f_m mirror is as strong as +f_m and may drift into the window).
@@ -583,6 +584,11 @@ std::vector<FskTagEstimate> processInterrogation(const FskRadar& radar, const st
       // The band is [-1.5, N_s - 1.5) bins: beats within half a bin below 0 are a tag at the radar
       // seen through noise; further below is the top of the band wrapped (no range).
       if (e.range_m < -0.5 * radar.rangeOfBeat(fs / ns)) e.out_of_range = true;
+    }
+    if (params.fm_baseline) {
+      // Hawkeye Fig. 20's baseline: the tag's tone f_m + f_r minus the nominal f_m.
+      e.fr_hz += e.fm_hz - nominal_fm_hz[i];
+      e.range_m = radar.rangeOfBeat(e.fr_hz);
     }
     if (e.out_of_range) e.detected = false;
     const double sigma2 = std::max(res / (double(Q) * (ns - (params.real_if ? 4 : 2))), 1e-300);

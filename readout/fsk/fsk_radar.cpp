@@ -91,6 +91,7 @@ FskRadar parseFskRadar(ObjectReader& r) {
   p.gain_rx = r.quantity("gain_rx", Quantity::Gain, p.gain_rx, Bounds::closed(1.0, 1e4));
   p.noise_figure = r.quantity("noise_figure", Quantity::Gain, p.noise_figure, Bounds::closed(1.0, 1e4));
   p.rx_count = static_cast<int>(r.integer("rx_count", p.rx_count, Bounds::closed(1, 16)));
+  p.impairments = parseFskImpairments(r);
   auto vec = [&](const std::string& key, Eigen::Vector3d def, bool unit) {
     if (!r.has(key)) return def;
     const auto t = r.triple(key, unit ? Quantity::Dimensionless : Quantity::Length, unit);

@@ -91,6 +91,33 @@ FskScenario parseFskScenario(const Json& j, const std::string& file) {
       st.tag.ppm_per_k = t.quantity("ppm_per_k", Quantity::Dimensionless, 0.0, Bounds::closed(-1000, 1000));
       st.tag.delta_t_k = t.quantity("delta_t", Quantity::Dimensionless, 0.0, Bounds::closed(-200, 200));
       st.tag.position = vec3(t, "position", Quantity::Length);
+      if (auto tc = t.quantityOptional("temperature", Quantity::Dimensionless, Bounds::closed(-40, 85)))
+        st.tag.ppm += tagOscillatorPpm(*tc);  // Fig. 20's control board (fsk_impairments.h)
+      st.tag.delay_offset_m = t.quantity("delay_offset", Quantity::Length, 0.0, Bounds::closed(-10, 10));
+      if (const Json* bl = t.rawOptional("blockers")) {
+        if (!bl->is_array() || bl->size() > 8) t.fail("blockers", "expected an array of up to 8 sheets");
+        const double fc = s.radars[0].centreFrequency();
+        for (size_t b = 0; b < bl->size(); ++b) {
+          ObjectReader sh((*bl)[b], file, jsonPointerChild(t.pointer("blockers"), b));
+          // ITU-R P.2040-1 Table 3 (fsk_impairments.h): plywood; ceiling board as the cardboard proxy.
+          const std::string mat = sh.string("material", "custom");
+          double eps = 0.0, sigma = 0.0, thick = 0.0;
+          if (mat == "plywood") {
+            eps = 2.71, sigma = 0.33, thick = 5e-3;
+          } else if (mat == "cardboard") {
+            eps = 1.48, sigma = ituConductivity(0.0011, 1.075, fc), thick = 3.25e-3;
+          } else if (mat != "custom") {
+            sh.fail("material", "expected \"plywood\", \"cardboard\" or \"custom\"");
+          }
+          thick = sh.quantity("thickness", Quantity::Length, thick, Bounds::closed(1e-5, 0.5));
+          eps = sh.quantity("permittivity", Quantity::Dimensionless, eps > 0 ? eps : 2.0, Bounds::closed(1.0, 100.0));
+          sigma = sh.quantity("conductivity", Quantity::Dimensionless, sigma, Bounds::closed(0.0, 1e3));
+          sh.finish();
+          const SlabTransmission sl = slabTransmission(thick, eps, sigma, fc);
+          st.tag.blockage *= sl.t * sl.t;
+          st.tag.blockage_delay_s += 2.0 * sl.excess_delay_s;
+        }
+      }
       if (t.has("velocity")) {
         st.tag.velocity = vec3(t, "velocity", Quantity::Dimensionless);
         if (st.tag.velocity.norm() > 50.0) t.fail("velocity", "|v| must be <= 50 m/s");
@@ -165,10 +192,13 @@ FskScenario parseFskScenario(const Json& j, const std::string& file) {
     else p->fail("estimator", "expected \"paper\" or \"refined\"");
     s.processing.paper_pad = static_cast<int>(p->integer("paper_pad", s.processing.paper_pad, Bounds::closed(1, 4096)));
     s.processing.fm_elimination = p->boolean("fm_elimination", s.processing.fm_elimination);
+    s.processing.fm_baseline = p->boolean("fm_baseline", s.processing.fm_baseline);
     s.processing.search_ppm = p->quantity("search_ppm", Quantity::Dimensionless, s.processing.search_ppm, Bounds::closed(0, 1e5));
     s.processing.detect_threshold_db =
         p->quantity("detect_threshold", Quantity::Dimensionless, s.processing.detect_threshold_db, Bounds::closed(0, 100));
     s.processing.update_periods = static_cast<int>(p->integer("update_periods", 0, Bounds::closed(0, 1e6)));
+    s.calibration_distance_m = p->quantity("calibrate_offsets", Quantity::Length, 0.0, Bounds::closed(0.0, 1e4));
+    s.calibration_trials = static_cast<int>(p->integer("calibration_trials", 4, Bounds::closed(1, 1000)));
     p->finish();
   }
   if (const Json* init = r.rawOptional("initial")) {
@@ -184,6 +214,24 @@ FskScenario parseFskScenario(const Json& j, const std::string& file) {
 }
 
 FskScenario loadFskScenario(const std::string& path) { return parseFskScenario(loadJsonFile(path), path); }
+
+double calibrateRangeOffset(const FskRadar& radar, FskTag tag, double known_distance_m, int trials, uint64_t seed,
+                            const FskProcessParams& params) {
+  tag.position = radar.position + radar.boresight.normalized() * known_distance_m;
+  tag.velocity.setZero();
+  double sum = 0.0;
+  int n = 0;
+  for (int k = 0; k < trials; ++k) {
+    FskSynthOptions so;
+    so.seed = mixSeed(seed, uint64_t(k), 7);
+    const auto iq = synthesizeInterrogation(radar, {tag}, {}, so);
+    const FskTagEstimate e = processInterrogation(radar, iq, {tag.fm_hz}, params)[0];
+    if (!e.detected) continue;
+    sum += e.range_m - known_distance_m;
+    ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
+}
 
 FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed, const FskRunIo& io) {
   using clock = std::chrono::steady_clock;
@@ -224,6 +272,14 @@ FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed, con
   }
   std::vector<double> nominal;
   for (const auto& st : s.tags) nominal.push_back(st.tag.fm_hz);
+  // Per-board offsets, measured as the paper does: each tag alone at a known distance on the
+  // radar's boresight (Hawkeye Sec. 5), subtracted from every range that radar reads of it.
+  std::vector<std::vector<double>> offsets(nr, std::vector<double>(nt, 0.0));
+  if (s.calibration_distance_m > 0.0 && !io.source)
+    for (size_t ri = 0; ri < nr; ++ri)
+      for (size_t ti = 0; ti < nt; ++ti)
+        offsets[ri][ti] = calibrateRangeOffset(s.radars[ri], tagsFor[ri][ti], s.calibration_distance_m,
+                                               s.calibration_trials, mixSeed(seed, 0xCA11B, ri * 100003 + ti), s.processing);
   const int dim = s.mode == FskMode::ThreeD ? 3 : s.mode == FskMode::Range ? 1 : 2;
   out.tags.resize(nt);
   std::vector<std::vector<Eigen::VectorXd>> estimates(nt);
@@ -254,6 +310,7 @@ FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed, con
       if (io.sink) io.sink(trial, ri, iq);
       const auto t1 = clock::now();
       est[ri] = processInterrogation(s.radars[ri], iq, nominal, s.processing);
+      for (size_t ti = 0; ti < nt; ++ti) est[ri][ti].range_m -= offsets[ri][ti];
       out.seconds += std::chrono::duration<double>(clock::now() - t1).count();
       out.synth_seconds += std::chrono::duration<double>(t1 - t0).count();
     }

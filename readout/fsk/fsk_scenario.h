@@ -15,9 +15,12 @@
 // | tags[i].rcs              | dBsm  | -10 dBsm           | ideal tag: s0 = 0, s1 = sqrt(sigma) (on/off keying)    |
 // | tags[i].vaa              | -     | -                  | vaa_tag spec (object or path): s0, s1 from the Van Atta antenna mode in states 0/1 at each radar's look direction (the structural mode is common to both states and lands on the clutter comb) |
 // | tags[i].transform        | -     | identity           | the VAA tag's placement rotation ({"rotate_deg"})      |
+// | tags[i].temperature      | C     | -                  | [-40, 85]: the control board's temperature; f_m offset of Fig. 20's oscillator (fsk_impairments.h) |
+// | tags[i].delay_offset     | m     | 0                  | [-10, 10]: the board's range offset (Hawkeye Sec. 5: PCB / soldering) |
+// | tags[i].blockers         | -     | []                 | sheets between radar and tag: {"material": "plywood" (5 mm) | "cardboard" (3.25 mm) | "custom", "thickness", "permittivity", "conductivity" (S/m)} |
 // | tag_grid                 | -     | -                  | {"nx", "ny", "x": [lo, hi], "y": [lo, hi], "z", "fm": [lo, hi], "rcs"}: nx*ny ideal tags, f_m from chooseModulationFrequencies |
 // | clutter[i]               | -     | -                  | {"position", "rcs"} static scatterers                  |
-// | processing               | -     | fsk.h defaults     | {"estimator": "paper"|"refined", "fm_elimination", "search_ppm", "detect_threshold", "update_periods"} |
+// | processing               | -     | fsk.h defaults     | {"estimator": "paper"|"refined", "fm_elimination", "search_ppm", "detect_threshold", "update_periods", "fm_baseline" (Fig. 20's no-elimination baseline), "calibrate_offsets" (m: known distance, 0 = off), "calibration_trials"} |
 // | initial                  | m     | see below          | initial guess for multilateration ([x, y] or [x, y, z]) |
 //
 // Default initial guess: the radars' centroid moved along their mean boresight by the mean
@@ -48,6 +51,8 @@ struct FskScenario {
   std::vector<FskClutter> clutter;
   FskProcessParams processing;
   std::optional<Eigen::VectorXd> initial;
+  double calibration_distance_m = 0.0;  // > 0: calibrate every tag's board offset at this distance
+  int calibration_trials = 4;
 };
 
 FskScenario parseFskScenario(const Json& j, const std::string& file);
@@ -86,6 +91,12 @@ struct FskRunIo {
   std::function<std::vector<std::vector<cd>>(int trial, size_t radar)> source;
   std::function<void(int trial, size_t radar, const std::vector<std::vector<cd>>&)> sink;
 };
+
+// Hawkeye Sec. 5's per-board calibration: the tag alone at known_distance_m on the radar's
+// boresight (no clutter), `trials` interrogations; returns mean(read range) - known distance (m),
+// to be subtracted from that radar's ranges of this tag (0 when no trial detects it).
+double calibrateRangeOffset(const FskRadar& radar, FskTag tag, double known_distance_m, int trials, uint64_t seed,
+                            const FskProcessParams& params);
 
 FskRunResult runFskScenario(const FskScenario& s, int trials, uint64_t seed, const FskRunIo& io = {});
 

@@ -130,11 +130,17 @@ std::vector<std::vector<cd>> synthesizeInterrogation(const FskRadar& radar, cons
       const cd mean = 0.5 * (tag.s0 + tag.s1), diff = tag.s1 - tag.s0;
       const cd zstep = std::polar(1.0, kTwoPi * frac(fm / fs));
       const double squareInc = frac(fm / fs);
+      // The tag's own factors: sheets in the way, the board's delay offset, the link loss.
+      const cd tagAmp = K * tag.blockage / std::sqrt(radar.impairments.enabled ? radar.impairments.system_loss : 1.0);
+      const double tagDelay = 2.0 * tag.delay_offset_m / kC + tag.blockage_delay_s;
       if (!moving) {
-        const double rtx = (tag.position - radar.position).norm(), rrx = (tag.position - rxPos[size_t(q)]).norm();
-        const PhaseCoeffs pc = phaseCoeffs(radar, (rtx + rrx) / kC, 0.0);
+        // LOS and, with impairments, the room's image paths (fsk_impairments.h).
         std::fill(chirp.begin(), chirp.end(), cd(0.0, 0.0));
-        addTone(chirp.data(), ns, fs, cd(K / (rtx * rrx), 0.0), pc.c0, pc.c1, pc.c2);
+        for (const FskPath& path :
+             fskTagPaths(radar.impairments, radar.position, rxPos[size_t(q)], tag.position, radar.centreFrequency())) {
+          const PhaseCoeffs pc = phaseCoeffs(radar, path.length_m / kC + tagDelay, 0.0);
+          addTone(chirp.data(), ns, fs, tagAmp * path.amplitude, pc.c0, pc.c1, pc.c2);
+        }
       }
       for (int k = 0; k < N; ++k) {
         const double tk = options.t0 + k * T;
@@ -143,9 +149,9 @@ std::vector<std::vector<cd>> synthesizeInterrogation(const FskRadar& radar, cons
           const Eigen::Vector3d utx = p - radar.position, urx = p - rxPos[size_t(q)];
           const double rtx = utx.norm(), rrx = urx.norm();
           const double rdot = tag.velocity.dot(utx) / rtx + tag.velocity.dot(urx) / rrx;
-          const PhaseCoeffs pc = phaseCoeffs(radar, (rtx + rrx) / kC, rdot / kC);
+          const PhaseCoeffs pc = phaseCoeffs(radar, (rtx + rrx) / kC + tagDelay, rdot / kC);
           std::fill(chirp.begin(), chirp.end(), cd(0.0, 0.0));
-          addTone(chirp.data(), ns, fs, cd(K / (rtx * rrx), 0.0), pc.c0, pc.c1, pc.c2);
+          addTone(chirp.data(), ns, fs, tagAmp / (rtx * rrx), pc.c0, pc.c1, pc.c2);
         }
         // The modulation q(t) over this chirp.
         const double ph0 = frac(fm * tk);
