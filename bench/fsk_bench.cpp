@@ -5,7 +5,8 @@
 //   BM_FskProcess/100:  chooseModulationFrequencies(100, 100-250 kHz, 3 harmonics, guard 2)
 //   BM_FskProcess/1024: 1024 IDs filling the offsets of the whole 1/T span (f_m = 100 kHz + i / (N T),
 //                       i = 1..1024, no guard): the processing load of Hawkeye's full ID space
-//   BM_FskSynthesize/100: the synthesis of the 100-tag interrogation, for reference.
+//   BM_FskSynthesize/100/0, /100/1: the synthesis of the 100-tag interrogation, ideal and impaired
+//                       (hawkeye, a 4-plane room), in the same run (the ratio is the comparison).
 // Counters: time_per_interrogation (seconds; the console prints e.g. "2.8ms"), tags/s
 // (items_per_second), samples (N N_s per channel); the label states the interrogation size.
 #include <benchmark/benchmark.h>
@@ -67,8 +68,22 @@ void BM_FskProcess(benchmark::State& state) {
 }
 BENCHMARK(BM_FskProcess)->Arg(100)->Arg(1024)->Unit(benchmark::kMillisecond);
 
+// Arg 0: ideal chain ("none"); arg 1: "hawkeye" impairments with a 4-plane room (13 tones per
+// tag instead of 1): the impaired / ideal ratio is the cost of the image sources.
 void BM_FskSynthesize(benchmark::State& state) {
   Fixture f = makeFixture(1);
+  if (state.range(1) == 1) {
+    f.radar.impairments = tr::fskImpairmentsPreset("hawkeye");
+    for (const auto& [pt, n] : {std::pair{Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0, 1, 0)},
+                                std::pair{Eigen::Vector3d(0, 1.8, 0), Eigen::Vector3d(0, -1, 0)},
+                                std::pair{Eigen::Vector3d(1.5, 0, 0), Eigen::Vector3d(-1, 0, 0)},
+                                std::pair{Eigen::Vector3d(-1.5, 0, 0), Eigen::Vector3d(1, 0, 0)}}) {
+      tr::FskReflector r;
+      r.point = pt;
+      r.normal = n;
+      f.radar.impairments.reflectors.push_back(r);
+    }
+  }
   const auto fm = tr::chooseModulationFrequencies(f.radar, int(state.range(0)), 100e3, 250e3, 3, 2);
   f.tags.resize(fm.size(), f.tags[0]);
   for (size_t i = 0; i < fm.size(); ++i) {
@@ -81,8 +96,9 @@ void BM_FskSynthesize(benchmark::State& state) {
   }
   state.counters["time_per_interrogation"] =
       benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.SetLabel("tinyrad, " + std::to_string(fm.size()) + " tags, 3 harmonics, noise");
+  state.SetLabel("tinyrad, " + std::to_string(fm.size()) + " tags, 3 harmonics, noise, " +
+                 (state.range(1) == 1 ? "impairments hawkeye + 4-plane room" : "ideal"));
 }
-BENCHMARK(BM_FskSynthesize)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FskSynthesize)->Args({100, 0})->Args({100, 1})->Unit(benchmark::kMillisecond);
 
 }  // namespace
