@@ -489,7 +489,9 @@ std::vector<FskTagEstimate> processInterrogation(const FskRadar& radar, const st
       // nearest the nominal (the -f_m mirror is as strong as +f_m and may drift into the window).
       const int clear = nearestOther(i, mod(bm, N), N / 2, false);
       int half = int(std::floor(params.search_ppm * 1e-6 * betaNom));
-      half = std::min({half, (clear - 1) / 2, N / 2 - 1});
+      // Half the distance to another tag's line; with none within N/2 the whole comb period
+      // (1/T: outdoors +-61 Hz, which Fig. 20's +36 Hz needs) is open.
+      half = std::min({half, clear > N / 2 ? N / 2 - 1 : (clear - 1) / 2, N / 2 - 1});
       half = std::max(half, 0);
       auto Mat = [&](long long b) { return mod(b, N) == 0 ? 0.0 : M[static_cast<size_t>(mod(b, N))]; };
       double best = -1.0;

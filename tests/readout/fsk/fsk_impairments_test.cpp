@@ -63,11 +63,6 @@ TEST(FskImpairments, Fig20TemperatureWithAndWithoutFmElimination) {
     std::printf("Fig. 20, %.2f C: f_m offset %.2f Hz; without elimination %.1f mm (paper %.1f, closed form %.1f); with %.2f mm (paper < 4)\n",
                 c.t_c, dfm, std::abs(signedError(off)) * 1e3, c.paper_mm, std::abs(closed) * 1e3, std::abs(signedError(on)) * 1e3);
     std::printf("  detected f_m %.3f Hz (nominal %.3f, expected %.3f)\n", on.tags[0].fm_hz, fm, fm + dfm);
-    if (c.t_c > 30.0) {
-      // Known gap (docs/readout-fsk.md): at +36 Hz (151 ID bins) the comb search's
-      // nearest-to-nominal rule takes the tag's +5 f_m line (111 bins) for its fundamental.
-      continue;
-    }
     ASSERT_EQ(off.detected, 1);
     ASSERT_EQ(on.detected, 1);
     EXPECT_NEAR_REL(std::abs(signedError(off)) * 1e3, c.paper_mm, 0.1);
