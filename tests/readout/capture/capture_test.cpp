@@ -2,6 +2,7 @@
 // against the documented layouts, write -> read round trips of every format, the .cfg parser and
 // its errors, and the real-to-analytic conversion.
 #include <gtest/gtest.h>
+#include <matio.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -544,4 +545,49 @@ TEST_F(Capture, RealCaptureBeyondItsMaximumRangeIsNotDetected) {
   const CaptureRead out = readBack(path("o.mat"), radar, 6.0, 300e3, 1, true);
   EXPECT_FALSE(out.e.detected) << "read " << out.e.range_m << " m for a tag at 6 m";
   EXPECT_TRUE(!out.e.detected || out.e.range_m <= radar.maxRangeReal());
+}
+
+// The layout HawkeyeSuperResolution.m reads (docs/readout-capture.md), checked with libmatio
+// directly (not through the reader): `Data` of N_s + 2 rows and 4 columns per chirp; row 1 the time
+// at the end of each chirp, so Data(1,end) = chirps x T (the script's totalTime); row 2 the RX
+// channel; real doubles by default.
+TEST_F(Capture, TinyradFileHasTheLayoutTheAuthorsScriptReads) {
+  FskRadar radar = fskRadarPreset("tinyrad-hawkeye");
+  radar.chirps = 3;
+  const int ns = radar.samplesPerChirp();
+  ASSERT_EQ(ns, 8191);
+  CaptureCube c(1, 3, 1, ns);
+  for (size_t i = 0; i < c.data.size(); ++i) c.data[i] = cf(float(i % 7) - 3.0f, 1.0f);
+  c.if_sign = +1;
+  writeTinyradCapture(path("h.mat"), c, radar, /*real=*/true);
+  mat_t* m = Mat_Open(path("h.mat").c_str(), MAT_ACC_RDONLY);
+  ASSERT_NE(m, nullptr);
+  matvar_t* v = Mat_VarRead(m, "Data");
+  ASSERT_NE(v, nullptr);
+  EXPECT_EQ(v->class_type, MAT_C_DOUBLE);
+  EXPECT_EQ(v->isComplex, 0);
+  ASSERT_EQ(v->dims[0], size_t(ns + 2));
+  ASSERT_EQ(v->dims[1], size_t(4 * 3));
+  const double* d = static_cast<const double*>(v->data);
+  const size_t rows = v->dims[0];
+  for (size_t col = 0; col < 12; ++col) {
+    EXPECT_NEAR(d[col * rows], double(col / 4 + 1) * 8.191e-3, 1e-15) << "column " << col;
+    EXPECT_EQ(d[col * rows + 1], double(col % 4 + 1)) << "column " << col;
+  }
+  EXPECT_NEAR(d[11 * rows], 3 * 8.191e-3, 1e-15) << "Data(1,end): the total time in s";
+  // RX1 of chirp 2 holds that chirp's real IF (over the file's power-of-two scale); RX2..4 are zero.
+  double scale = 0.0;
+  {
+    Mat_Rewind(m);
+    matvar_t* s = Mat_VarRead(m, "tagforge_scale");
+    ASSERT_NE(s, nullptr);
+    scale = *static_cast<const double*>(s->data);
+    Mat_VarFree(s);
+  }
+  for (int n = 0; n < ns; n += 997) {
+    EXPECT_EQ(d[4 * rows + 2 + size_t(n)] * scale, double(c.at(0, 1, 0, n).real())) << "sample " << n;
+    EXPECT_EQ(d[5 * rows + 2 + size_t(n)], 0.0);
+  }
+  Mat_VarFree(v);
+  Mat_Close(m);
 }
