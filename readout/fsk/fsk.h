@@ -3,6 +3,7 @@
 // shared types of the fsk engine. The stages live in one file each:
 //   fsk_radar.cpp    presets ("tinyrad", "tinyrad-outdoor") and their JSON overrides
 //   fsk_synth.cpp    the periodic interrogation's complex IF (tags, clutter, noise)
+//   fsk_impairments.cpp  link loss, room image sources, sheets, the tag oscillator (fsk_impairments.h)
 //   fsk_process.cpp  comb analysis: f_m detection, clutter nulling, one period, f_r estimators, CRB, tracking
 //   localize.cpp     multilateration (Gauss-Newton / Levenberg-Marquardt) and range + AoA
 //
