@@ -3,6 +3,7 @@
 // shared types of the fsk engine. The stages live in one file each:
 //   fsk_radar.cpp    presets ("tinyrad", "tinyrad-outdoor") and their JSON overrides
 //   fsk_synth.cpp    the periodic interrogation's complex IF (tags, clutter, noise)
+//   fsk_impairments.cpp  link loss, room image sources, sheets, the tag oscillator (fsk_impairments.h)
 //   fsk_process.cpp  comb analysis: f_m detection, clutter nulling, one period, f_r estimators, CRB, tracking
 //   localize.cpp     multilateration (Gauss-Newton / Levenberg-Marquardt) and range + AoA
 //
@@ -25,6 +26,7 @@
 #include <Eigen/Core>
 
 #include "core/json_reader.h"
+#include "readout/fsk/fsk_impairments.h"
 
 namespace tagforge::readout {
 
@@ -33,10 +35,10 @@ using cd = std::complex<double>;
 // ---- fsk_radar.cpp
 // | key (JSON)       | field           | unit | default (tinyrad)     | valid range               |
 // |------------------|-----------------|------|-----------------------|---------------------------|
-// | preset           | -               | -    | -                     | "tinyrad" | "tinyrad-outdoor" |
+// | preset           | -               | -    | -                     | "tinyrad" | "tinyrad-outdoor" | "tinyrad-hawkeye" |
 // | start_frequency  | f_start_hz      | Hz   | 24.0 GHz              | [1 GHz, 1 THz]            |
 // | bandwidth        | bandwidth_hz    | Hz   | 250 MHz               | (0, 10 GHz]               |
-// | chirp_period     | period_s        | s    | 32 us (outdoor 8.192 ms) | (0, 1 s]               |
+// | chirp_period     | period_s        | s    | 32 us (outdoor 8.192 ms, hawkeye 8.191 ms) | (0, 1 s]  |
 // | sample_rate      | sample_rate_hz  | Hz   | 1 MHz                 | (0, 1 GHz]; period * rate integer |
 // | chirps           | chirps          | -    | 1025 (outdoor 2048)   | 2 .. 1e6                  |
 // | tx_power         | tx_power_w      | W    | 8 dBm                 | (0, 10 W]                 |
@@ -46,6 +48,7 @@ using cd = std::complex<double>;
 // | position         | position        | m    | [0, 0, 0]             | radar's phase centre, world |
 // | boresight        | boresight       | -    | [0, 0, 1]             | unit vector, world          |
 // | array_axis       | array_axis      | -    | [1, 0, 0]             | unit, normal to boresight   |
+// | impairments      | impairments     | -    | "none"                | "none" | "hawkeye" | object (fsk_impairments.h) |
 struct FskRadar {
   std::string name = "custom";
   double f_start_hz = 24.0e9;
@@ -61,6 +64,7 @@ struct FskRadar {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d boresight = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d array_axis = Eigen::Vector3d::UnitX();
+  FskImpairments impairments;  // "none": the ideal chain
 
   int samplesPerChirp() const;           // N_s = T f_s (rounded; validated integer)
   double slope() const;                  // S = B / T
@@ -69,6 +73,7 @@ struct FskRadar {
   double rangeOfBeat(double f_hz) const; // R = f c / (2 S)
   double beatOfRange(double r_m) const;
   double maxRange() const;               // complex IF: f_s c / (2 S)
+  double maxRangeReal() const;           // real IF (the EVAL-TINYRAD's ADC): f_s c / (4 S), the Nyquist beat
   double idSpacingHz() const;            // 1 / (N T): the spacing of distinguishable f_m values
   double interrogationS() const;         // N T
 };
@@ -89,6 +94,9 @@ struct FskTag {
                                   // 0: the exact sampled square wave (all harmonics, aliased)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s (constant over the interrogation)
+  double delay_offset_m = 0.0;    // the board's range offset (PCB / soldering; Hawkeye Sec. 5)
+  cd blockage = 1.0;              // two-way transmission of sheets between radar and tag (T^2)
+  double blockage_delay_s = 0.0;  // their two-way excess delay
   double actualFm() const { return fm_hz * (1.0 + 1e-6 * (ppm + ppm_per_k * delta_t_k)); }
 };
 
@@ -116,11 +124,18 @@ enum class FrEstimator { Paper, Refined };
 struct FskProcessParams {
   FrEstimator estimator = FrEstimator::Refined;
   int paper_pad = 128;              // the paper's T_pad / T
-  bool fm_elimination = true;       // detect f_m on the fly (false: trust the nominal f_m)
+  bool fm_elimination = true;       // detect f_m on the fly (false: trust the nominal f_m's comb lines)
+  bool fm_baseline = false;         // Hawkeye Fig. 20's "without f_m elimination": locate the tag's comb but remove
+                                    // the nominal f_m, so an oscillator offset df_m reads as df_m c T / (2 B) of range
   double search_ppm = 1000.0;       // search window around a nominal f_m (ppm of f_m)
   double detect_threshold_db = 12.0; // tag comb power over the median folded power
   double mobile_dispersion_hz = 1.4; // Hawkeye: >= 1.4 Hz spread marks a mobile tag
   int update_periods = 0;           // > 0: track f_r(t) in windows of this many periods
+  // The IF was sampled real (one ADC per channel, as the EVAL-TINYRAD's) and made analytic: every
+  // tag line then carries f_m + f_r and f_m - f_r equally, so one period holds +f_r and -f_r. The
+  // estimator fits both tones (+-f, f in (0, min(f_m, f_s/2 - f_m))) instead of one tone over the
+  // whole band, whose peak is +f_r or the mirror f_s - f_r with equal probability.
+  bool real_if = false;
 };
 
 struct FskTrackPoint {
@@ -132,7 +147,8 @@ struct FskTagEstimate {
   int id = -1;
   double fm_nominal_hz = 0.0;
   double fm_hz = 0.0;         // detected (with its fractional-bin refinement)
-  bool detected = false;
+  bool detected = false;      // comb above threshold AND a range inside the radar's unambiguous interval
+  bool out_of_range = false;  // the comb was there but the range lies outside [0, maximum range]
   double snr_db = 0.0;        // tag comb power over the noise bins' (per bin)
   double fr_hz = 0.0;
   double range_m = 0.0;
