@@ -143,14 +143,15 @@ TEST_F(CalibrateCli, TableFitIsLeastSquaresAndTheProfileFeedsCheck) {
 
 TEST_F(CalibrateCli, RecoversTheNoiseFigureFromSimulatedTinyradCaptures) {
   // The fsk engine: one ideal tag (-10 dBsm) at 4 and 8 m, the tinyrad preset with a 30 dB noise
-  // figure (preset 12 dB), 6 interrogations per EVAL-TINYRAD MAT-file.
+  // figure (preset 12 dB), 6 interrogations per EVAL-TINYRAD MAT-file, written as complex IF (the
+  // board's real IF cannot hold the 8 m beat of this preset; docs/readout-capture.md).
   const std::string tag = R"("tags": [{"fm": "134.2 kHz", "position": [0, 0, "5 m"], "rcs": "-10 dBsm"}])";
   for (int r : {4, 8}) {
     std::ofstream(p("truth" + std::to_string(r) + ".json"))
         << R"({"radar": {"preset": "tinyrad", "noise_figure": "30 dB"}, "tags": [{"fm": "134.2 kHz", "position": [0, 0, ")" << r
         << R"( m"], "rcs": "-10 dBsm"}]})";
     const RunResult s = run("simulate " + p("truth" + std::to_string(r) + ".json") + " --frames 6 --seed " + std::to_string(300 + r) +
-                            " --write-capture " + p("f" + std::to_string(r) + ".mat") + " -q");
+                            " --write-capture " + p("f" + std::to_string(r) + ".mat") + " --complex -q");
     ASSERT_EQ(s.code, 0) << s.err;
   }
   std::ofstream(p("scenario.json")) << "{\"radar\": {\"preset\": \"tinyrad\"}, " << tag << "}";
