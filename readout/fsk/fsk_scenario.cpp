@@ -52,6 +52,22 @@ double quantile(std::vector<double> v, double q) {
 
 }  // namespace
 
+namespace {
+// A Van Atta tag ("vaa": a vaa_tag spec, or the path of one relative to the scenario's folder, and
+// an optional "transform") into st, for a listed tag and for every tag of a grid.
+void readVaa(ObjectReader& t, FskScenarioTag& st) {
+  const Json* v = t.rawOptional("vaa");
+  st.vaa = true;
+  const std::string& file = t.file();
+  const std::string path = v->is_string() ? relativeTo(file, v->get<std::string>()) : std::string();
+  geometry::Spec spec = v->is_string() ? geometry::loadSpec(path) : geometry::parseSpec(*v, file);
+  if (!std::holds_alternative<geometry::VaaTagParams>(spec.shape)) t.fail("vaa", "expected a vaa_tag spec");
+  st.vaa_spec_json = v->is_string() ? loadJsonFile(path).dump() : v->dump();
+  st.vaa_file = v->is_string() ? path : file;
+  if (auto xf = t.objectOptional("transform")) st.worldFromTag = geometry::parseTransform(*xf).linear();
+}
+}  // namespace
+
 FskScenario parseFskScenario(const Json& j, const std::string& file) {
   ObjectReader r(j, file, "");
   FskScenario s;
@@ -123,15 +139,8 @@ FskScenario parseFskScenario(const Json& j, const std::string& file) {
         if (st.tag.velocity.norm() > 50.0) t.fail("velocity", "|v| must be <= 50 m/s");
       }
       if (t.has("vaa") && t.has("rcs")) t.fail("rcs", "give either \"rcs\" (ideal tag) or \"vaa\"");
-      if (const Json* v = t.rawOptional("vaa")) {
-        st.vaa = true;
-        // A path is relative to the scenario's folder.
-        const std::string path = v->is_string() ? relativeTo(file, v->get<std::string>()) : std::string();
-        geometry::Spec spec = v->is_string() ? geometry::loadSpec(path) : geometry::parseSpec(*v, file);
-        if (!std::holds_alternative<geometry::VaaTagParams>(spec.shape)) t.fail("vaa", "expected a vaa_tag spec");
-        st.vaa_spec_json = v->is_string() ? loadJsonFile(path).dump() : v->dump();
-        st.vaa_file = v->is_string() ? path : file;
-        if (auto xf = t.objectOptional("transform")) st.worldFromTag = geometry::parseTransform(*xf).linear();
+      if (t.has("vaa")) {
+        readVaa(t, st);
       } else {
         const double sigma = t.quantity("rcs", Quantity::Rcs, fromDb(-10.0), Bounds::closed(1e-12, 1e4));
         st.tag.s0 = 0.0;
@@ -149,7 +158,10 @@ FskScenario parseFskScenario(const Json& j, const std::string& file) {
     const double z = g->quantity("z", Quantity::Length, 0.0);
     const auto [f0, f1] = g->interval("fm", Quantity::Frequency);
     if (!(f0 > 0.0) || f1 > fsHalf) g->fail("fm", "must lie in (0, f_s / 2]");
-    const double sigma = g->quantity("rcs", Quantity::Rcs, fromDb(-10.0), Bounds::closed(1e-12, 1e4));
+    if (g->has("vaa") && g->has("rcs")) g->fail("rcs", "give either \"rcs\" (ideal tags) or \"vaa\"");
+    FskScenarioTag vaaTag;
+    if (g->has("vaa")) readVaa(*g, vaaTag);
+    const double sigma = vaaTag.vaa ? 0.0 : g->quantity("rcs", Quantity::Rcs, fromDb(-10.0), Bounds::closed(1e-12, 1e4));
     std::vector<double> fms;
     try {
       fms = chooseModulationFrequencies(s.radars[0], nx * ny, f0, f1, 3, 2);
@@ -159,7 +171,7 @@ FskScenario parseFskScenario(const Json& j, const std::string& file) {
     const int base = static_cast<int>(s.tags.size());
     for (int iy = 0; iy < ny; ++iy)
       for (int ix = 0; ix < nx; ++ix) {
-        FskScenarioTag st;
+        FskScenarioTag st = vaaTag;  // the grid's Van Atta tag (spec, orientation), if any
         const int k = iy * nx + ix;
         st.tag.id = base + k;
         // On the ID grid (multiples of 1 / (N T)): an off-grid f_m leaks into every offset.
@@ -168,7 +180,7 @@ FskScenario parseFskScenario(const Json& j, const std::string& file) {
         st.tag.position = Eigen::Vector3d(nx > 1 ? x0 + (x1 - x0) * ix / (nx - 1) : x0,
                                           ny > 1 ? y0 + (y1 - y0) * iy / (ny - 1) : y0, z);
         st.tag.s0 = 0.0;
-        st.tag.s1 = std::sqrt(sigma);
+        st.tag.s1 = std::sqrt(sigma);  // replaced by the Van Atta states at run time when vaa
         s.tags.push_back(st);
       }
     g->finish();

@@ -18,7 +18,7 @@
 // | tags[i].temperature      | C     | -                  | [-40, 85]: the control board's temperature; f_m offset of Fig. 20's oscillator (fsk_impairments.h) |
 // | tags[i].delay_offset     | m     | 0                  | [-10, 10]: the board's range offset (Hawkeye Sec. 5: PCB / soldering) |
 // | tags[i].blockers         | -     | []                 | sheets between radar and tag: {"material": "plywood" (5 mm) | "cardboard" (3.25 mm) | "custom", "thickness", "permittivity", "conductivity" (S/m)} |
-// | tag_grid                 | -     | -                  | {"nx", "ny", "x": [lo, hi], "y": [lo, hi], "z", "fm": [lo, hi], "rcs"}: nx*ny ideal tags, f_m from chooseModulationFrequencies |
+// | tag_grid                 | -     | -                  | {"nx", "ny", "x": [lo, hi], "y": [lo, hi], "z", "fm": [lo, hi], "rcs" or "vaa" (+ "transform")}: nx*ny ideal or Van Atta tags, f_m from chooseModulationFrequencies |
 // | clutter[i]               | -     | -                  | {"position", "rcs"} static scatterers                  |
 // | processing               | -     | fsk.h defaults     | {"estimator": "paper"|"refined", "fm_elimination", "search_ppm", "detect_threshold", "update_periods", "fm_baseline" (Fig. 20's no-elimination baseline), "calibrate_offsets" (m: known distance, 0 = off), "calibration_trials"} |
 // | initial                  | m     | see below          | initial guess for multilateration ([x, y] or [x, y, z]) |

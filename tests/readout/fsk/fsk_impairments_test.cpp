@@ -210,9 +210,10 @@ TEST(FskImpairments, IndoorMultipathTable1AndFig18) {
 // Paper: median 19.9 mm, p90 48.4 mm. Known gap (docs/readout-fsk.md): tag-to-tag coupling and the
 // room are not modelled, so tagforge stays near the thermal limit; printed, detection asserted.
 TEST(FskImpairments, Fig30HundredTagsThreeRadars) {
-  Json sc = loadJsonFile(std::string(TAGFORGE_SOURCE_DIR) + "/examples/fsk_3d_100_tags.json");
+  const std::string path = std::string(TAGFORGE_SOURCE_DIR) + "/examples/fsk_3d_100_tags.json";  // its tags: hawkeye_tag.json beside it
+  Json sc = loadJsonFile(path);
   for (auto& r : sc["radars"]) r["impairments"] = "hawkeye";
-  const FskRunResult r = runFskScenario(parseFskScenario(sc, "fsk_3d_100_tags.json"), 1, 9);
+  const FskRunResult r = runFskScenario(parseFskScenario(sc, path), 1, 9);
   std::printf("Fig. 30: %d of 100 localized, median %.2f mm (paper 19.9), p90 %.2f mm (paper 48.4)\n", r.detected,
               r.median_error_m * 1e3, r.p90_error_m * 1e3);
   EXPECT_EQ(r.detected, 100);

@@ -54,6 +54,23 @@ TEST(FskScenario, VanAttaTagWithOscillatorOffsetNeedsFmElimination) {
   EXPECT_TRUE(without.detected == 0 || without.tags[0].error_m > 0.02);
 }
 
+// The bundled 100-tag example is Hawkeye's own board on a grid (tag_grid "vaa"): every tag is a
+// Van Atta tag with the board's two modulator states; "rcs" and "vaa" together are refused.
+TEST(FskScenario, TagGridOfVanAttaTags) {
+  const FskScenario s = loadFskScenario(example("fsk_3d_100_tags.json"));
+  ASSERT_EQ(s.tags.size(), 100u);
+  for (const auto& t : s.tags) ASSERT_TRUE(t.vaa);
+  EXPECT_NE(s.tags[0].vaa_file.find("hawkeye_tag.json"), std::string::npos) << s.tags[0].vaa_file;
+  const Json bad = Json::parse(R"({"tag_grid": {"nx": 2, "ny": 1, "x": [0, 1], "y": [0, 0], "z": 5, "fm": ["40 kHz", "60 kHz"],
+                                   "rcs": "0 dBsm", "vaa": "hawkeye_tag.json"}})");
+  try {
+    parseFskScenario(bad, "s.json");
+    FAIL() << "rcs and vaa together were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/tag_grid/rcs"), std::string::npos) << e.what();
+  }
+}
+
 TEST(FskScenario, MovingTagIsTracked) {
   const FskRunResult r = runFskScenario(loadFskScenario(example("fsk_moving_tag.json")), 1, 5);
   ASSERT_EQ(r.tags.size(), 2u);
