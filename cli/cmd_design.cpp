@@ -60,12 +60,19 @@ Action registerDesign(CLI::App& app) {
       writeFileAtomic((dir / "report.html").string(), report::renderHtml(report::buildReport({o->outdir}, ro)));
     }
 
-    log::info("design: a1 = a2 = " + formatQuantity(d.a1, Quantity::Length) + ", a3 = " +
-              formatQuantity(d.a3, Quantity::Length) + " (s1 = " + std::to_string(d.s1) + "), d_x = " +
-              formatQuantity(d.d_x, Quantity::Length) + ", n_y = " + std::to_string(d.n_y) + ", bits " + d.bits +
-              ", footprint " + formatQuantity(d.footprint_x, Quantity::Length) + " x " +
-              formatQuantity(d.footprint_y, Quantity::Length) + ", predicted range " +
-              std::to_string(d.predicted_range_m) + " m -> " + o->outdir);
+    // The digits the numbers deserve: lengths on the design's 0.1 mm grid, s1 to 3 figures,
+    // the predicted range to 0.1 m.
+    auto mm = [](double m) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.1f mm", m * 1e3);
+      return std::string(b);
+    };
+    char s1[16], range[24];
+    std::snprintf(s1, sizeof s1, "%.3g", d.s1);
+    std::snprintf(range, sizeof range, "%.1f m", d.predicted_range_m);
+    log::info("design: a1 = a2 = " + mm(d.a1) + ", a3 = " + mm(d.a3) + " (s1 = " + s1 + "), d_x = " + mm(d.d_x) +
+              ", n_y = " + std::to_string(d.n_y) + ", bits " + d.bits + ", footprint " + mm(d.footprint_x) + " x " +
+              mm(d.footprint_y) + ", predicted range " + range + " -> " + o->outdir);
     for (const auto& w : d.warnings) log::warn(w);
     if (o->json) {
       Json out;

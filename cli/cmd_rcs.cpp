@@ -210,7 +210,7 @@ Action registerRcs(CLI::App& app) {
     if (r.reused > 0)
       log::info("rcs: resumed from " + checkpointPath(o->output) + ": " + std::to_string(r.reused) + " of " +
                 std::to_string(r.directions) + " directions reused, " + std::to_string(r.computed) + " computed");
-    log::info("rcs: " + std::to_string(r.directions) + " directions" +
+    log::info("rcs: " + std::to_string(r.directions) + (r.directions == 1 ? " direction" : " directions") +
               (mpi::size() > 1 ? " on " + std::to_string(mpi::size()) + " MPI ranks" : std::string()) + ", " +
               std::to_string(r.stats.rays) + (method == "po" ? " facets integrated" : " rays traced") + ", " +
               std::to_string(r.seconds) + " s -> " + o->output);

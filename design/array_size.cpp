@@ -150,7 +150,7 @@ ArraySizeResult chooseArraySize(const Requirements& req, double a1, double a2, d
     if (r.snr_sbr_db < readout::toDb(req.designSnr()))
       r.reason += "; NOT MET: no n_y from " + std::to_string(lawN) + " to " + std::to_string(nCap) +
                   " (the footprint allows " + std::to_string(nFit) + ") reaches the threshold in the SBR check at the weakest "
-                  "look direction; " + std::to_string(r.n_y) + " rows give the best SNR there";
+                  "look direction; " + std::to_string(r.n_y) + (r.n_y == 1 ? " row gives" : " rows give") + " the best SNR there";
     p.n_y = r.n_y;
     const em::SbrSolver solver(geometry::makeCrArrayTag(p), opt.sbr);
     const auto amp0 = solver.solve({r.theta_worst, 0.0}, std::nullopt, {radar.center_freq_hz});

@@ -327,6 +327,12 @@ TEST_F(Cli, DesignWritesTheFolderAndPrintsTheChosenParameters) {
   for (const char* k : {"a1_m", "a2_m", "a3_m", "s1", "tilt_deg", "d_x_m", "n_y", "p_y_m", "bits", "footprint_m",
                         "height_m", "predicted_range_m"})
     EXPECT_TRUE(j.contains(k)) << k;
+  // [ux] The summary prints the digits the numbers deserve ("s1 = 1.750000", "11.391971 m" before).
+  const size_t line = r.err.find("design: a1 = a2 = ");
+  ASSERT_NE(line, std::string::npos) << r.err;
+  const std::string summary = r.err.substr(line, r.err.find('\n', line) - line);
+  EXPECT_EQ(summary.find("0000"), std::string::npos) << summary;
+  EXPECT_NE(summary.find(" mm, a3 = "), std::string::npos) << summary;
   // a >= 4 lambda at 79 GHz on the 0.1 mm grid; framing bits; the pitch formula's floor.
   EXPECT_GE(j["a1_m"].get<double>(), 4 * 299792458.0 / 79e9);
   const std::string bits = j["bits"];
