@@ -400,7 +400,8 @@ SlantReadout readSlant(const RadarParams& radar, const Scene& scene, const Slant
     t.range_error_m = a.decodedFrames ? a.rangeErr / a.decodedFrames : nan;
     t.azimuth_error_deg = a.angleN ? a.azErr / a.angleN : nan;
     t.elevation_error_deg = a.angleN ? a.elErr / a.angleN : nan;
-    if (a.peakAmp.empty()) {
+    if (a.peakAmp.size() < 2) {
+      // One coding peak has no spread to measure: no SNR (not the 300 dB cap of sigma = 0).
       t.snr_db = -std::numeric_limits<double>::infinity();
       t.ber = 0.5;
     } else {
