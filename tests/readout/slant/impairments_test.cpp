@@ -12,22 +12,14 @@
 #include "readout/slant/slant.h"
 #include "readout/slant/synth.h"
 #include "support/near.h"
+#include "millisign_tag.h"
 
 namespace tagforge::readout {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-geometry::CrArrayParams millisign8() {
-  geometry::CrArrayParams p;
-  p.bits = "11000101";
-  p.d_x = 0.075;
-  p.n_y = 8;
-  p.p_y = 0.036;
-  p.a1 = p.a2 = 0.023;
-  p.a3 = 0.0691;
-  return p;
-}
+geometry::CrArrayParams millisign8() { return test::millisignTag("11000101"); }
 
 Scene tagScene() {
   Scene s;
@@ -332,8 +324,11 @@ TEST(GroundBounce, ImagesOnlyWhereTheTagCanSeeTheImageRadar) {
   const auto sc = sceneScatterers(vert, pv, radar.center_freq_hz, &radar.impairments);
   std::printf("  vertical tag over metal: %d image scatterers of %zu\n", images(sc), sc.size());
   EXPECT_GT(images(sc), 0);
-  for (const auto& s : sc)
-    if (s.row == -2) EXPECT_LT(s.position.z(), 0.0) << "images lie below the ground plane";
+  for (const auto& s : sc) {
+    if (s.row == -2) {
+      EXPECT_LT(s.position.z(), 0.0) << "images lie below the ground plane";
+    }
+  }
   radar.impairments.ground.enabled = false;
   EXPECT_EQ(images(sceneScatterers(vert, pv, radar.center_freq_hz, &radar.impairments)), 0);
 }

@@ -7,22 +7,14 @@
 #include "readout/slant/slant.h"
 #include "readout/slant/synth.h"
 #include "support/near.h"
+#include "millisign_tag.h"
 
 namespace tagforge::readout {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-geometry::CrArrayParams millisignTag(const std::string& bits) {
-  geometry::CrArrayParams p;
-  p.bits = bits;
-  p.d_x = 0.075;
-  p.n_y = 8;
-  p.p_y = 0.036;
-  p.a1 = p.a2 = 0.023;
-  p.a3 = 0.0691;
-  return p;
-}
+using test::millisignTag;
 
 SceneTag sceneTag(const std::string& name, const std::string& bits) {
   SceneTag t;
