@@ -17,6 +17,7 @@
 #include "readout/fsk/fsk.h"
 #include "readout/slant/scene.h"
 #include "readout/slant/slant.h"
+#include "readout/slant/millisign_tag.h"
 
 namespace fs = std::filesystem;
 using namespace tagforge;
@@ -394,13 +395,7 @@ TEST_F(Capture, SlantFrameUndoesTheTiSign) {
 // Real sampling end to end: the 11000101 tag at 8 m (inside the real IF's half band, 9.6 m for the
 // ti-iwr1443 preset) written as a real xWR14xx capture, read back through the analytic signal.
 TEST_F(Capture, RealSampledTiCaptureDecodesTheTag) {
-  geometry::CrArrayParams tag;
-  tag.bits = "11000101";
-  tag.d_x = 0.075;
-  tag.n_y = 8;
-  tag.p_y = 0.036;
-  tag.a1 = tag.a2 = 0.023;
-  tag.a3 = 0.0691;
+  const geometry::CrArrayParams tag = tagforge::readout::test::millisignTag("11000101");
   Scene scene;
   SceneTag st;
   st.name = "tag";
